@@ -1,0 +1,37 @@
+cmake_minimum_required(VERSION 3.25)
+# The version lives here and nowhere else: it reaches the code through
+# cornering/version.hpp and the package through its version file.
+project(cornering VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Steady-state cornering of vehicles with a locked or open differential")
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(CORNERING_BUILD_TESTS "Build the Catch2 test suite" ON)
+option(CORNERING_BUILD_BENCHMARKS "Build the Google Benchmark programs in bench/" ON)
+option(CORNERING_BUILD_EXAMPLES "Build the programs in examples/ with the project" ON)
+
+include(GNUInstallDirs)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(SUNDIALS 6.4 REQUIRED COMPONENTS kinsol nvecserial sunmatrixdense sunlinsoldense)
+find_package(tomlplusplus 3 REQUIRED)
+find_package(CLI11 2 REQUIRED)
+
+add_subdirectory(src)
+add_subdirectory(apps)
+
+if(CORNERING_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(CORNERING_BUILD_EXAMPLES)
+  add_subdirectory(examples)
+endif()
+if(CORNERING_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,158 @@
+#include "cli.hpp"
+
+#include <atomic>
+#include <cmath>
+#include <csignal>
+
+namespace cornering::cli {
+
+namespace {
+
+std::atomic<bool> interrupted{false};
+
+extern "C" void on_signal(int) { interrupted.store(true); }
+
+const char* kTyreNames = "magic-formula|linear|linear-first-order";
+
+}  // namespace
+
+const std::atomic<bool>& interrupt_flag() { return interrupted; }
+
+void install_signal_handlers() {
+  struct sigaction action {};
+  action.sa_handler = on_signal;
+  sigemptyset(&action.sa_mask);
+  action.sa_flags = 0;
+  sigaction(SIGINT, &action, nullptr);
+  sigaction(SIGTERM, &action, nullptr);
+}
+
+void add_model_options(CLI::App& app, ModelArgs& args) {
+  app.add_option("--vehicle", args.vehicle, "Vehicle file (TOML); default: the built-in compact_rwd.toml")
+      ->type_name("FILE");
+  app.add_option("--tyre", args.tyre, std::string("Tyre model: ") + kTyreNames)
+      ->check(CLI::IsMember({"magic-formula", "linear", "linear-first-order"}))
+      ->default_str("magic-formula")
+      ->type_name("MODEL");
+  app.add_option("--differential", args.differential, "locked|open; default: the vehicle file's")
+      ->check(CLI::IsMember({"locked", "open"}))
+      ->type_name("KIND");
+  app.add_flag("--no-mz2-load-coupling", args.no_mz2_load_coupling,
+               "Drop the Mz2 terms of the load transfer, eq. (16) (the paper's simpler model)");
+  app.add_option("--set", args.set, "Override a vehicle-file key, e.g. rear_axle.roll_stiffness=30000 (repeatable)")
+      ->type_name("KEY=VALUE")
+      ->take_all()
+      ->allow_extra_args(false);
+}
+
+std::vector<KeyOverride> parse_overrides(const std::vector<std::string>& items, const char* option) {
+  std::vector<KeyOverride> out;
+  for (const std::string& item : items) {
+    const std::size_t eq = item.find('=');
+    if (eq == std::string::npos || eq == 0 || eq + 1 == item.size()) {
+      throw Failure(kUsageError, std::string(option) + " " + item + ": expected KEY=VALUE, e.g. " +
+                                     "rear_axle.roll_stiffness=30000");
+    }
+    out.emplace_back(item.substr(0, eq), item.substr(eq + 1));
+  }
+  return out;
+}
+
+Vehicle load_vehicle(const ModelArgs& args, const std::vector<KeyOverride>& extra) {
+  std::vector<KeyOverride> overrides = parse_overrides(args.set, "--set");
+  overrides.insert(overrides.end(), extra.begin(), extra.end());
+  try {
+    if (args.vehicle.empty()) {
+      if (overrides.empty()) return reference_vehicle();
+      return parse_vehicle(reference_vehicle_toml(), "<built-in compact_rwd.toml>", overrides);
+    }
+    return read_vehicle_file(args.vehicle, overrides);
+  } catch (const VehicleFileError& e) {
+    throw Failure(kVehicleError, e.what());
+  }
+}
+
+ModelOptions model_options(const ModelArgs& args) {
+  ModelOptions o;
+  if (args.tyre == "magic-formula") {
+    o.tyre = TyreModel::magic_formula;
+  } else if (args.tyre == "linear") {
+    o.tyre = TyreModel::linear;
+  } else if (args.tyre == "linear-first-order") {
+    o.tyre = TyreModel::linear_first_order;
+  } else {
+    throw Failure(kUsageError, "--tyre " + args.tyre + ": expected one of " + kTyreNames);
+  }
+  if (args.differential == "locked") o.differential = Differential::locked;
+  if (args.differential == "open") o.differential = Differential::open;
+  o.mz2_load_coupling = !args.no_mz2_load_coupling;
+  return o;
+}
+
+void add_manoeuvre_options(CLI::App& app, ManoeuvreArgs& args, bool lists) {
+  const std::string many = lists ? "[,...]" : "";
+  auto* speed = app.add_option("--speed", args.speed, "Constant-speed manoeuvre at forward speed U [m/s], 0 < U <= 150")
+                    ->type_name("U" + many);
+  auto* steer = app.add_option("--steer-deg", args.steer_deg,
+                               "Constant-steer manoeuvre at steer angle D [deg], 0 < |D| <= 28.6; D < 0 turns right")
+                    ->type_name("D" + many);
+  auto* radius = app.add_option("--radius", args.radius,
+                                "Constant-radius manoeuvre on radius R [m], |R| >= 2; R < 0 turns right")
+                     ->type_name("R" + many);
+  for (CLI::Option* o : {speed, steer, radius}) {
+    if (lists) {
+      o->delimiter(',')->expected(1, 1000);
+    } else {
+      o->expected(1);
+    }
+  }
+  speed->excludes(steer)->excludes(radius);
+  steer->excludes(radius);
+}
+
+std::vector<Manoeuvre> manoeuvres(const ManoeuvreArgs& args) {
+  const int given = !args.speed.empty() + !args.steer_deg.empty() + !args.radius.empty();
+  if (given != 1) throw Failure(kUsageError, "give exactly one of --speed, --steer-deg, --radius");
+  std::vector<Manoeuvre> out;
+  for (double u : args.speed) {
+    if (!std::isfinite(u) || u <= 0.0 || u > 150.0) {
+      throw Failure(kUsageError, "--speed " + format_double(u) + ": expected a speed in (0, 150] m/s");
+    }
+    out.push_back(Manoeuvre::constant_speed(u));
+  }
+  for (double d : args.steer_deg) {
+    const double max_deg = 0.5 * 180.0 / 3.14159265358979323846;
+    if (!std::isfinite(d) || d == 0.0 || std::abs(d) > max_deg) {
+      throw Failure(kUsageError, "--steer-deg " + format_double(d) +
+                                     ": expected a steer angle with 0 < |D| <= 28.6 deg (0.5 rad, the small-angle model)");
+    }
+    out.push_back(Manoeuvre::constant_steer(d * 3.14159265358979323846 / 180.0));
+  }
+  for (double r : args.radius) {
+    if (!std::isfinite(r) || std::abs(r) < 2.0) {
+      throw Failure(kUsageError, "--radius " + format_double(r) + ": expected a radius with |R| >= 2 m");
+    }
+    out.push_back(Manoeuvre::constant_radius(r));
+  }
+  return out;
+}
+
+void write(const std::string& path, const std::string& text) {
+  try {
+    write_output(path, text);
+  } catch (const OutputError& e) {
+    throw Failure(kIoError, e.what());
+  }
+}
+
+}  // namespace cornering::cli
+
+namespace cornering::cli {
+void check_output_path_or_fail(const std::string& path) {
+  try {
+    check_output_path(path);
+  } catch (const OutputError& e) {
+    throw Failure(kIoError, e.what());
+  }
+}
+}  // namespace cornering::cli

@@ -1,0 +1,65 @@
+// `cornering coeffs`: the derived quantities of the linear theory (MODEL.md section 6).
+#include "commands.hpp"
+
+#include <cstdio>
+#include <memory>
+
+namespace cornering::cli {
+
+namespace {
+
+struct CoeffsArgs {
+  ModelArgs model;
+  std::string output = "-";
+};
+
+struct Row {
+  const char* name;
+  double value;
+  const char* unit;
+  const char* meaning;
+};
+
+int run_coeffs(const CoeffsArgs& args) {
+  check_output_path_or_fail(args.output);
+  const Vehicle vehicle = load_vehicle(args.model);
+  const DerivedQuantities q = derive(vehicle);
+  const double deg_per_g = q.K0 * vehicle.gravity * 180.0 / 3.14159265358979323846;
+  char k0_meaning[96];
+  std::snprintf(k0_meaning, sizeof k0_meaning, "classical understeer gradient, eq. (33); %.3g deg/g", deg_per_g);
+  const Row rows[] = {
+      {"K0", q.K0, "s^2/m", k0_meaning},
+      {"G", q.G, "s^2/m", "locked-differential xi coefficient, eq. (32)"},
+      {"F", q.F, "m", "locked-differential curvature coefficient, eq. (32)"},
+      {"C1", q.C1, "N/rad", "front tyre slip stiffness at static load, eq. (15)"},
+      {"C2", q.C2, "N/rad", "rear tyre slip stiffness at static load, eq. (15)"},
+      {"k1", q.k1, "1/rad", "front tyre dC/dFz at static load, eq. (15)"},
+      {"k2", q.k2, "1/rad", "rear tyre dC/dFz at static load, eq. (15)"},
+      {"B1", q.B1, "1/m", "front load-transfer coefficient, eq. (17)"},
+      {"B2", q.B2, "1/m", "rear load-transfer coefficient, eq. (17)"},
+      {"A", q.A, "N m^2/rad", "C2 t2^2 / 2, eq. (25)"},
+      {"Cc", q.Cc, "kg m/rad", "k2 B2 m t2 (the paper's C), eq. (25)"},
+  };
+  std::string text;
+  char line[256];
+  for (const Row& r : rows) {
+    std::snprintf(line, sizeof line, "%-3s %13.6g  %-10s %s\n", r.name, r.value, r.unit, r.meaning);
+    text += line;
+  }
+  write(args.output, text);
+  return kOk;
+}
+
+}  // namespace
+
+Command add_coeffs(CLI::App& app) {
+  auto args = std::make_shared<CoeffsArgs>();
+  CLI::App* sub = app.add_subcommand("coeffs", "Derived quantities of the linear theory: K0, G, F, C1, C2, ...");
+  sub->add_option("--vehicle", args->model.vehicle, "Vehicle file (TOML); default: the built-in compact_rwd.toml")
+      ->type_name("FILE");
+  sub->add_option("--set", args->model.set, "Override a vehicle-file key (repeatable)")->type_name("KEY=VALUE");
+  sub->add_option("-o,--output", args->output, "Output file; - for standard output")->default_str("-")->type_name("FILE");
+  return [args]() -> int { return run_coeffs(*args); };
+}
+
+}  // namespace cornering::cli

@@ -1,0 +1,133 @@
+// Handling curves: pseudo-arclength continuation of the steady states of one
+// manoeuvre in ay, through its folds (limit points), with KINSOL as corrector.
+//
+// The curve is followed in the scaled coordinates y = (z, ay / g) of
+// system.hpp. Tangents are exact (AD Jacobian); each fold is located to a
+// relative 1e-9 in ay or better and emitted as a labelled point; the
+// understeer gradient K = d(delta - l rho)/d ay, eq. (34), comes from the
+// tangent, so it is exact along the curve and infinite (absent) at a fold.
+#pragma once
+
+#include "cornering/manoeuvre.hpp"
+#include "cornering/model.hpp"
+#include "cornering/solver.hpp"
+#include "cornering/steady_state_result.hpp"
+
+#include <atomic>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace cornering {
+
+struct ContinuationOptions {
+  double ay_start = 0.0;         ///< first point [m/s^2]; 0 is regular for every manoeuvre
+  std::optional<double> ay_end;  ///< stop on reaching it [m/s^2]; unset: follow through the fold
+  double initial_step = 0.01;    ///< arclength of the first step (scaled units: ay / g, rad)
+  double min_step = 1e-9;        ///< below this a failing step ends the curve
+  double max_step = 0.02;        ///< about 0.2 m/s^2 of ay per point on straight stretches
+  int max_points = 5000;         ///< point budget
+  int corrector_max_iterations = 6;
+  double max_turn_deg = 25.0;    ///< largest angle between successive tangents (branch-jump guard)
+  double max_abs_beta = 0.5;     ///< |beta| bound [rad]
+  double max_abs_delta = 0.5;    ///< |delta| bound [rad]
+  double max_abs_xi = 0.5;       ///< |xi| bound [-]
+  double max_speed = 150.0;      ///< u bound [m/s]
+  double fold_tolerance = 1e-12; ///< relative accuracy of a fold's ay
+  /// Checked once per point: when it becomes true the curve stops, keeping
+  /// every point solved so far (Ctrl-C, SIGTERM, a GUI's cancel button).
+  const std::atomic<bool>* cancel = nullptr;
+  SolverOptions solver;
+
+  /// Why the options are unusable, or empty.
+  std::string invalid_reason() const;
+};
+
+enum class PointKind { regular, start, fold, end };
+std::string_view to_string(PointKind k);  ///< "regular", "start", "fold", "end"
+
+/// Rates of change along the curve per unit arclength (SI quantities).
+struct CurveRates {
+  double ay = 0.0, beta = 0.0, rho = 0.0, delta = 0.0, xi21 = 0.0, xi22 = 0.0, Mz2 = 0.0;
+  /// d q / d ay from the rates; infinite at a fold.
+  double per_ay(double dq_ds) const { return dq_ds / ay; }
+};
+
+struct CurvePoint {
+  SteadyState state;
+  PointKind kind = PointKind::regular;
+  /// K = d(delta - l rho)/d ay along the manoeuvre, eq. (34) [rad s^2/m];
+  /// empty at a fold, where it is infinite.
+  std::optional<double> understeer_gradient;
+  CurveRates rates;          ///< exact tangent, in SI
+  int iterations = 0;        ///< corrector iterations for this point
+  double residual_norm = 0;  ///< scaled max-norm at the point
+};
+
+enum class StopReason {
+  reached_ay_end,      ///< the requested end ay was reached
+  returned_to_start,   ///< past the fold, ay came back to ay_start
+  beta_bound,          ///< |beta| reached its bound
+  delta_bound,         ///< |delta| reached its bound
+  xi_bound,            ///< |xi| reached its bound
+  speed_bound,         ///< u reached its bound
+  physical_limit,      ///< a wheel would lift or a tyre lose all friction
+  point_budget,        ///< max_points reached
+  step_too_small,      ///< the step fell below min_step without a solution
+  non_finite,          ///< a value became infinite or NaN
+  start_failed,        ///< no steady state at ay_start
+  interrupted,         ///< the cancel flag was raised
+  invalid_request,     ///< the manoeuvre or the options cannot be used
+};
+std::string_view to_string(StopReason r);
+
+/// A handling curve: every point solved, in arclength order.
+struct Curve {
+  Manoeuvre manoeuvre;
+  std::vector<CurvePoint> points;
+  StopReason stop = StopReason::start_failed;
+  std::string stop_message;  ///< one line for a person
+  int corrector_solves = 0;
+  int corrector_iterations = 0;
+  int rejected_steps = 0;
+  long residual_evaluations = 0;
+
+  /// True when the curve ended on a stop condition (end ay, back at the start,
+  /// a bound), false when it was cut short (failure, limit, budget, signal).
+  bool complete() const;
+  /// The lateral accelerations of the folds, in curve order [m/s^2].
+  std::vector<double> fold_ay() const;
+};
+
+/// Traces handling curves of one model. Owns one KINSOL memory reused by every
+/// curve it traces; use one tracer per thread.
+class CurveTracer {
+ public:
+  explicit CurveTracer(Model model, const ContinuationOptions& options = {});
+  ~CurveTracer();
+  CurveTracer(CurveTracer&&) noexcept;
+  CurveTracer& operator=(CurveTracer&&) noexcept;
+
+  /// The whole curve of a manoeuvre.
+  Curve trace(const Manoeuvre& manoeuvre);
+  /// The same into `curve`, reusing its storage.
+  void trace(const Manoeuvre& manoeuvre, Curve& curve);
+
+  /// Steady states at the requested ay, all on the principal branch: the one
+  /// reached from ay_start before the first fold. A request beyond the fold
+  /// (or in the wrong direction) fails with a message giving the largest ay.
+  std::vector<SolveResult> solve_on_branch(const Manoeuvre& manoeuvre, const std::vector<double>& ay);
+
+  const Model& model() const;
+  const ContinuationOptions& options() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// One curve, in one line of code.
+Curve trace_curve(const Model& model, const Manoeuvre& manoeuvre, const ContinuationOptions& options = {});
+
+}  // namespace cornering

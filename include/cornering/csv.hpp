@@ -1,0 +1,52 @@
+// CSV output: one header line, one row per steady state, SI units and radians,
+// numbers in their shortest exact (round-trip) decimal form. No comment lines:
+// pandas, gnuplot and spreadsheets read the files directly.
+#pragma once
+
+#include "cornering/continuation.hpp"
+#include "cornering/steady_state_result.hpp"
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace cornering {
+
+/// The columns of `cornering solve`, in order.
+const std::vector<std::string_view>& steady_state_columns();
+/// The columns of `cornering sweep`: curve, the steady-state columns,
+/// understeer_gradient, point.
+std::vector<std::string_view> curve_columns();
+
+/// Shortest decimal text that reads back to exactly x ("inf"/"nan" are never
+/// produced by the writers: they refuse non-finite values).
+std::string format_double(double x);
+
+/// Builds CSV text row by row into one reusable buffer.
+class CsvWriter {
+ public:
+  /// Extra trailing columns (the varied keys of a parameter study).
+  explicit CsvWriter(std::vector<std::string> extra_columns = {});
+
+  void solve_header();
+  void curve_header();
+  /// A steady-state row; false (and nothing written) if a value is not finite.
+  bool solve_row(const SteadyState& s, double wheelbase, const std::vector<double>& extra = {});
+  /// A curve row; the understeer gradient is written empty at a fold.
+  bool curve_row(int curve, const CurvePoint& p, double wheelbase, const std::vector<double>& extra = {});
+
+  const std::string& text() const { return text_; }
+  void clear() { text_.clear(); }
+
+ private:
+  void header(const std::vector<std::string_view>& columns);
+  void number(double x);
+  void field(std::string_view s);
+  bool state_fields(const SteadyState& s, double wheelbase);
+  bool extra_fields(const std::vector<double>& extra);
+
+  std::vector<std::string> extra_columns_;
+  std::string text_;
+};
+
+}  // namespace cornering

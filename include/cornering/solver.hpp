@@ -1,0 +1,83 @@
+// Solving for one steady state: SUNDIALS KINSOL with a dense linear solver and
+// the exact (forward-mode AD) Jacobian, one solver memory reused across solves.
+#pragma once
+
+#include "cornering/manoeuvre.hpp"
+#include "cornering/model.hpp"
+#include "cornering/steady_state.hpp"
+#include "cornering/steady_state_result.hpp"
+
+#include <limits>
+#include <memory>
+#include <string>
+
+namespace cornering {
+
+/// Newton options. Residuals are scaled (forces by m g, moments by m g l).
+struct SolverOptions {
+  /// A point is accepted only if the max-norm of the scaled residual is below
+  /// this (1e-10 is 1.2e-6 N on the reference car).
+  double residual_tolerance = 1e-10;
+  /// KINSOL's scaled-step tolerance; a step this small without a small
+  /// residual is a failure, never a solution.
+  double step_tolerance = 1e-14;
+  /// Newton iterations allowed per solve.
+  int max_iterations = 50;
+
+  /// Why the options are unusable, or empty if they are fine.
+  std::string invalid_reason() const;
+};
+
+enum class SolveStatus {
+  converged,        ///< the scaled residual is below tolerance
+  not_converged,    ///< Newton did not reach the tolerance
+  infeasible,       ///< the iteration met a physical limit (lifted wheel, ...)
+  invalid_request,  ///< the manoeuvre or ay cannot be asked for
+};
+
+/// What the solver did. Failure is a result to inspect, not an exception.
+struct SolveSummary {
+  SolveStatus status = SolveStatus::not_converged;
+  int iterations = 0;            ///< Newton iterations, all attempts
+  int residual_evaluations = 0;  ///< residual + Jacobian evaluations
+  double residual_norm = std::numeric_limits<double>::infinity();  ///< scaled, max-norm
+  int kinsol_flag = 0;           ///< KINSOL's last return flag
+  Feasibility feasibility;       ///< the limit met when infeasible
+  std::string message;           ///< one line for a person; empty when converged
+
+  bool converged() const { return status == SolveStatus::converged; }
+};
+
+struct SolveResult {
+  SteadyState state;  ///< meaningful only when summary.converged()
+  SolveSummary summary;
+};
+
+/// One line naming a physical limit, e.g. "the rear left wheel lifts (Fz21 <= 0)".
+std::string describe(const Feasibility& f);
+
+/// Steady states of one manoeuvre. Owns its KINSOL memory: create one per
+/// thread and reuse it; solve() does not allocate once warmed up.
+class SteadyStateSolver {
+ public:
+  SteadyStateSolver(Model model, const Manoeuvre& manoeuvre, const SolverOptions& options = {});
+  ~SteadyStateSolver();
+  SteadyStateSolver(SteadyStateSolver&&) noexcept;
+  SteadyStateSolver& operator=(SteadyStateSolver&&) noexcept;
+
+  /// Cold solve at lateral acceleration ay [m/s^2] from the linear-theory
+  /// estimate (MODEL.md section 6); full Newton first, line search if needed.
+  SolveResult solve(double ay);
+  /// Warm solve from a nearby state.
+  SolveResult solve(double ay, const SteadyState& initial_guess);
+
+  const Model& model() const;
+  const Manoeuvre& manoeuvre() const;
+  void set_manoeuvre(const Manoeuvre& manoeuvre);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace cornering

@@ -1,0 +1,132 @@
+// The steady-state equations of one manoeuvre as a square system F(z; lambda) = 0
+// in scaled unknowns, ready for Newton's method and continuation.
+//
+// y = (z, lambda) with lambda = ay / g and, for N unknowns z,
+//   z[0]            beta                       [rad]
+//   z[1]            delta (speed, radius) or l rho (steer)   [rad]
+//   z[2 .. N-2]     rear spins xi (locked) or xi21, xi22 (open)  [-]
+//   z[N-1]          Mz2 / (m g l)              [-]
+// Residuals are scaled by m g (forces) and m g l (moments), so every entry of
+// y and F is O(1) or smaller and one tolerance fits all.
+#pragma once
+
+#include "cornering/differential.hpp"
+#include "cornering/manoeuvre.hpp"
+#include "cornering/model.hpp"
+#include "cornering/steady_state.hpp"
+
+#include <Eigen/Dense>
+
+namespace cornering {
+
+template <class Diff>
+class SteadyStateSystem {
+ public:
+  static constexpr int N = 3 + Diff::spin_unknowns;  ///< unknowns at fixed ay
+  static constexpr int M = N + 1;                    ///< with the parameter lambda
+  static constexpr int kBeta = 0;
+  static constexpr int kManoeuvre = 1;  ///< delta, or l rho at constant steer
+  static constexpr int kSpin = 2;
+  static constexpr int kMz2 = N - 1;
+  static constexpr int kLambda = N;
+  static_assert(kEquilibriumEquations + Diff::extra_equations == N, "the system must be square");
+
+  template <class T>
+  using Point = Eigen::Matrix<T, M, 1>;
+  template <class T>
+  using Residual = Eigen::Matrix<T, N, 1>;
+
+  SteadyStateSystem(const Model& model, const Manoeuvre& manoeuvre)
+      : model_(&model),
+        manoeuvre_(manoeuvre),
+        g_(model.vehicle().gravity),
+        l_(model.derived().l),
+        moment_scale_(model.vehicle().body.mass * model.vehicle().gravity * model.derived().l) {}
+
+  const Model& model() const { return *model_; }
+  const Manoeuvre& manoeuvre() const { return manoeuvre_; }
+  double gravity() const { return g_; }
+
+  /// The motion at a point y of the scaled unknowns.
+  template <class T>
+  Kinematics<T> unpack(const Point<T>& y) const {
+    Kinematics<T> k;
+    k.ay = g_ * y[kLambda];
+    k.beta = y[kBeta];
+    k.Mz2 = moment_scale_ * y[kMz2];
+    Diff::spins(y.template segment<Diff::spin_unknowns>(kSpin), k.xi21, k.xi22);
+    const double h = manoeuvre_.held;
+    switch (manoeuvre_.kind) {
+      case ManoeuvreKind::constant_speed:  // u held, rho = ay / u^2
+        k.u2 = T(h * h);
+        k.rho = k.ay / (h * h);
+        k.delta = y[kManoeuvre];
+        break;
+      case ManoeuvreKind::constant_steer:  // delta held, u^2 = ay / rho
+        k.delta = T(h);
+        k.rho = y[kManoeuvre] / l_;
+        k.u2 = k.ay / k.rho;
+        break;
+      case ManoeuvreKind::constant_radius:  // R held, u^2 = ay R
+        k.rho = T(1.0 / h);
+        k.u2 = k.ay * h;
+        k.delta = y[kManoeuvre];
+        break;
+    }
+    return k;
+  }
+
+  /// The scaled point of a motion (inverse of unpack for the held quantity).
+  Point<double> pack(const Kinematics<double>& k) const {
+    Point<double> y;
+    y[kBeta] = k.beta;
+    y[kManoeuvre] = manoeuvre_.kind == ManoeuvreKind::constant_steer ? l_ * k.rho : k.delta;
+    Eigen::Matrix<double, Diff::spin_unknowns, 1> spins;
+    Diff::set_spins(k.xi21, k.xi22, spins);
+    y.template segment<Diff::spin_unknowns>(kSpin) = spins;
+    y[kMz2] = k.Mz2 / moment_scale_;
+    y[kLambda] = k.ay / g_;
+    return y;
+  }
+
+  /// F(y): the scaled residual. Returns the physical limit met, if any; F is
+  /// meaningful only when the result is ok.
+  template <class T>
+  Feasibility operator()(const Point<T>& y, Residual<T>& F, Forces<T>* forces = nullptr) const {
+    const Kinematics<T> k = unpack(y);
+    const double u2 = value_of(k.u2);
+    if (!(u2 - u2 == 0.0)) return {Feasibility::Code::non_finite, 0};
+    Forces<T> local;
+    Forces<T>& f = forces ? *forces : local;
+    const Feasibility feasible = evaluate_forces(*model_, k, f);
+    if (!feasible.ok()) return feasible;
+    equilibrium(*model_, k, f, F);
+    auto extra = F.template tail<Diff::extra_equations>();
+    Diff::equations(*model_, f, extra);
+    return {};
+  }
+
+  /// The handling-diagram ordinate delta - l rho [rad] is linear in y:
+  /// H(y) = gradient . y + offset. Used for the understeer gradient (34).
+  Point<double> handling_gradient() const {
+    Point<double> c = Point<double>::Zero();
+    switch (manoeuvre_.kind) {
+      case ManoeuvreKind::constant_speed:
+        c[kManoeuvre] = 1.0;
+        c[kLambda] = -l_ * g_ / (manoeuvre_.held * manoeuvre_.held);
+        break;
+      case ManoeuvreKind::constant_steer: c[kManoeuvre] = -1.0; break;
+      case ManoeuvreKind::constant_radius: c[kManoeuvre] = 1.0; break;
+    }
+    return c;
+  }
+
+ private:
+  const Model* model_;
+  Manoeuvre manoeuvre_;
+  double g_;
+  double l_;
+  double moment_scale_;
+};
+
+}  // namespace cornering

@@ -1,0 +1,100 @@
+// Isotropic tyre models, MODEL.md section 4, eqs. (10)-(15).
+//
+// An isotropic tyre gives a tangential force of modulus Ft(|sigma|, Fz) opposite
+// to the theoretical slip sigma, so every model here is described by its secant
+// stiffness Ft(s)/s: (Fx, Fy) = -(sigma_x, sigma_y) Ft(s)/s, eq. (11).
+// Ft(s)/s is finite at s = 0 (it tends to the slip stiffness BCD) and is
+// computed as a function of s^2, so neither the value nor the exact derivative
+// ever divides 0 by 0.
+#pragma once
+
+#include "cornering/scalar.hpp"
+
+#include <string_view>
+
+namespace cornering {
+
+/// Isotropic Magic Formula coefficients of one tyre, eqs. (12)-(14):
+///   Ft = D sin(C atan(B s - E (B s - atan(B s)))),  D = (q1 Fz + q2) Fz,
+///   B C D = q3 sin(2 atan(Fz / q4)).
+struct TyreParameters {
+  double q1 = 0.0;  ///< [1/N]   friction slope with load (q1 <= 0)
+  double q2 = 0.0;  ///< [-]     friction coefficient at zero load (q2 > 0)
+  double q3 = 0.0;  ///< [N/rad] largest slip stiffness (q3 > 0)
+  double q4 = 0.0;  ///< [N]     load at which the slip stiffness peaks (q4 > 0)
+  double C = 0.0;   ///< [-]     shape factor (0 < C < 2)
+  double E = 0.0;   ///< [-]     curvature factor (E <= 1)
+};
+
+/// The three tyre-model choices of the steady-state model.
+enum class TyreModel {
+  magic_formula,       ///< eqs. (12)-(14), per tyre with its own load
+  linear,              ///< eq. (15) per tyre, rear forces solved exactly: eqs. (20)-(23)
+  linear_first_order,  ///< eq. (15) with the first-order rear forces (24)-(25), paper section 3
+};
+
+/// The command-line / file spelling of a tyre model.
+inline std::string_view to_string(TyreModel m) {
+  switch (m) {
+    case TyreModel::magic_formula: return "magic-formula";
+    case TyreModel::linear: return "linear";
+    case TyreModel::linear_first_order: return "linear-first-order";
+  }
+  return "?";
+}
+
+/// Friction coefficient mu = q1 Fz + q2, eq. (13) [-].
+template <class T>
+T friction_coefficient(const TyreParameters& p, const T& Fz) {
+  return p.q1 * Fz + p.q2;
+}
+
+/// Slip stiffness B C D = q3 sin(2 atan(Fz / q4)), eq. (14) [N/rad].
+template <class T>
+T slip_stiffness(const TyreParameters& p, const T& Fz) {
+  const T phi = atan(T(Fz / p.q4));
+  return p.q3 * sin(T(2.0 * phi));
+}
+
+/// d(BCD)/dFz at load Fz0: the k of the linear tyre, eq. (15) [1/rad].
+inline double slip_stiffness_load_sensitivity(const TyreParameters& p, double Fz0) {
+  const double r = Fz0 / p.q4;
+  return 2.0 * (p.q3 / p.q4) * std::cos(2.0 * std::atan(r)) / (1.0 + r * r);
+}
+
+/// Magic Formula secant stiffness Ft(s, Fz) / s as a function of s^2 [N/rad],
+/// eqs. (12)-(14). Requires Fz > 0 and q1 Fz + q2 > 0 (the caller checks).
+template <class T>
+T magic_formula_secant_stiffness(const TyreParameters& p, const T& s2, const T& Fz) {
+  const T D = friction_coefficient(p, Fz) * Fz;  // eq. (13)
+  const T BCD = slip_stiffness(p, Fz);           // eq. (14)
+  const T B = BCD / (p.C * D);
+  const T x2 = B * B * s2;  // (B s)^2
+  // Below (B s)^2 = 1e-8 the series Ft/s = BCD (1 - x^2 ((1 + E)/3 + C^2/6)) + O(x^4)
+  // is exact to rounding; above it the closed form has no cancellation.
+  if (value_of(x2) < 1e-8) {
+    return BCD * (1.0 - x2 * ((1.0 + p.E) / 3.0 + p.C * p.C / 6.0));
+  }
+  const T x = sqrt(x2);
+  const T y = x - p.E * (x - atan(x));                  // eq. (12), the argument
+  return BCD * sin(T(p.C * atan(y))) / (p.C * x);       // D sin(C atan y) / s
+}
+
+/// Magic Formula tangential force Ft(s, Fz), eq. (12) [N] (s >= 0).
+inline double magic_formula_force(const TyreParameters& p, double s, double Fz) {
+  return magic_formula_secant_stiffness(p, s * s, Fz) * s;
+}
+
+/// Force components of an isotropic tyre from its secant stiffness, eq. (11).
+template <class T>
+struct TyreForce {
+  T Fx;
+  T Fy;
+};
+
+template <class T>
+TyreForce<T> isotropic_force(const T& secant_stiffness, const T& sigma_x, const T& sigma_y) {
+  return {T(-sigma_x * secant_stiffness), T(-sigma_y * secant_stiffness)};  // eq. (11)
+}
+
+}  // namespace cornering

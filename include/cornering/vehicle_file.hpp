@@ -1,0 +1,64 @@
+// Vehicle files: TOML in exactly the format of data/vehicles/compact_rwd.toml.
+//
+// Every key is required, typed and range-checked; an unknown key is an error,
+// so a typo never falls back silently to a default. Errors name the file, the
+// key and what was expected.
+#pragma once
+
+#include "cornering/vehicle.hpp"
+
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+namespace cornering {
+
+/// A vehicle file that cannot be used. what() is one line for a person:
+/// "FILE: KEY: what was expected, what was found" (or "FILE:LINE:COLUMN: ..."
+/// for TOML syntax errors).
+class VehicleFileError : public std::runtime_error {
+ public:
+  VehicleFileError(std::string file, std::string key, const std::string& message, int line = 0, int column = 0);
+  const std::string& file() const { return file_; }
+  const std::string& key() const { return key_; }  ///< dotted key, empty if none applies
+  int line() const { return line_; }               ///< 0 if not known
+  int column() const { return column_; }
+
+ private:
+  std::string file_;
+  std::string key_;
+  int line_;
+  int column_;
+};
+
+/// A --set style override: a dotted key ("rear_axle.roll_stiffness") and its
+/// value as text ("30000", or a bare word for a string key: "open").
+using KeyOverride = std::pair<std::string, std::string>;
+
+/// Reads and validates a vehicle file. Throws VehicleFileError.
+Vehicle read_vehicle_file(const std::string& path, const std::vector<KeyOverride>& overrides = {});
+
+/// Parses and validates vehicle TOML text; `source` names it in messages.
+Vehicle parse_vehicle(std::string_view toml_text, const std::string& source,
+                      const std::vector<KeyOverride>& overrides = {});
+
+/// The reference car: the bundled data/vehicles/compact_rwd.toml, compiled
+/// into the library, parsed and validated like any file.
+Vehicle reference_vehicle();
+
+/// The text of the bundled reference vehicle file.
+std::string_view reference_vehicle_toml();
+
+/// Checks the physical ranges of a vehicle built in code; throws
+/// VehicleFileError with `source` as the file name.
+void validate(const Vehicle& vehicle, const std::string& source = "<vehicle>");
+
+/// Every dotted key a vehicle file holds, in file order.
+std::vector<std::string> vehicle_keys();
+
+/// The value of a numeric key of a vehicle (for the columns of a study).
+double vehicle_value(const Vehicle& vehicle, std::string_view dotted_key);
+
+}  // namespace cornering

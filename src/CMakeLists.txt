@@ -1,0 +1,35 @@
+# The library: the header-based core in include/cornering/, compiled parts here
+# (KINSOL, continuation, vehicle files, CSV).
+set(reference_toml ${PROJECT_SOURCE_DIR}/data/vehicles/compact_rwd.toml)
+set(reference_cpp ${CMAKE_CURRENT_BINARY_DIR}/reference_vehicle_data.cpp)
+add_custom_command(
+  OUTPUT ${reference_cpp}
+  COMMAND ${CMAKE_COMMAND} -DINPUT=${reference_toml} -DOUTPUT=${reference_cpp}
+          -DFUNCTION=reference_vehicle_toml -P ${PROJECT_SOURCE_DIR}/cmake/embed_file.cmake
+  DEPENDS ${reference_toml} ${PROJECT_SOURCE_DIR}/cmake/embed_file.cmake
+  COMMENT "Embedding the reference vehicle file")
+
+configure_file(${PROJECT_SOURCE_DIR}/cmake/version.hpp.in
+               ${PROJECT_BINARY_DIR}/include/cornering/version.hpp @ONLY)
+
+add_library(cornering
+  continuation.cpp
+  csv.cpp
+  output.cpp
+  solver.cpp
+  vehicle_file.cpp
+  ${reference_cpp})
+add_library(cornering::cornering ALIAS cornering)
+target_include_directories(cornering
+  PUBLIC
+    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+    $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_features(cornering PUBLIC cxx_std_17)
+target_link_libraries(cornering
+  PUBLIC Eigen3::Eigen
+  PRIVATE SUNDIALS::kinsol SUNDIALS::nvecserial SUNDIALS::sunmatrixdense SUNDIALS::sunlinsoldense
+          tomlplusplus::tomlplusplus)
+target_compile_options(cornering PRIVATE -Wall -Wextra -Wpedantic)
+set_target_properties(cornering PROPERTIES POSITION_INDEPENDENT_CODE ON)

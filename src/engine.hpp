@@ -1,0 +1,234 @@
+// KINSOL on the bordered steady-state system (internal).
+//
+// Every solve is Newton on the M = N + 1 system
+//     [ F(y)        ] = 0          F: the N scaled steady-state equations
+//     [ b . y - c   ]              b, c: the border row
+// With b = e_lambda, c = ay / g it is a solve at fixed ay; with b = the
+// tangent t_k and c = t_k . y_k + ds it is the pseudo-arclength corrector.
+// One KINSOL memory and one Jacobian cache serve every solve of a curve.
+#pragma once
+
+#include "cornering/scalar.hpp"
+#include "cornering/solver.hpp"
+#include "cornering/system.hpp"
+
+#include <kinsol/kinsol.h>
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_context.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
+
+#include <Eigen/Dense>
+
+#include <cmath>
+#include <cstring>
+#include <stdexcept>
+
+namespace cornering::detail {
+
+/// The outcome of one Newton solve (no strings: this is the hot path).
+struct CorrectorOutcome {
+  bool converged = false;
+  int iterations = 0;
+  int evaluations = 0;
+  double residual_norm = std::numeric_limits<double>::infinity();
+  int flag = 0;
+  Feasibility feasibility;
+};
+
+template <class Diff>
+class Engine {
+ public:
+  using System = SteadyStateSystem<Diff>;
+  static constexpr int N = System::N;
+  static constexpr int M = System::M;
+  using Vec = Eigen::Matrix<double, M, 1>;
+  using Res = Eigen::Matrix<double, N, 1>;
+  using Jac = Eigen::Matrix<double, N, M>;
+  using Square = Eigen::Matrix<double, M, M>;
+
+  Engine(const Model& model, const Manoeuvre& manoeuvre, const SolverOptions& options)
+      : model_(model), system_(model_, manoeuvre), options_(options) {
+    if (SUNContext_Create(nullptr, &ctx_) != 0) throw std::runtime_error("SUNDIALS: cannot create a context");
+    y_ = N_VNew_Serial(M, ctx_);
+    scale_ = N_VNew_Serial(M, ctx_);
+    matrix_ = SUNDenseMatrix(M, M, ctx_);
+    kin_ = KINCreate(ctx_);
+    if (!y_ || !scale_ || !matrix_ || !kin_) {
+      release();
+      throw std::runtime_error("KINSOL: out of memory");
+    }
+    N_VConst(1.0, y_);
+    N_VConst(1.0, scale_);  // y and F are scaled already (system.hpp)
+    linear_solver_ = SUNLinSol_Dense(y_, matrix_, ctx_);
+    bool ok = linear_solver_ != nullptr;
+    ok = ok && KINInit(kin_, &Engine::system_function, y_) == KIN_SUCCESS;
+    ok = ok && KINSetUserData(kin_, this) == KIN_SUCCESS;
+    ok = ok && KINSetLinearSolver(kin_, linear_solver_, matrix_) == KIN_SUCCESS;
+    ok = ok && KINSetJacFn(kin_, &Engine::jacobian_function) == KIN_SUCCESS;
+    ok = ok && KINSetMaxSetupCalls(kin_, 1) == KIN_SUCCESS;  // full Newton: a fresh Jacobian every iteration
+    ok = ok && KINSetFuncNormTol(kin_, options_.residual_tolerance) == KIN_SUCCESS;
+    ok = ok && KINSetScaledStepTol(kin_, options_.step_tolerance) == KIN_SUCCESS;
+    ok = ok && KINSetErrHandlerFn(kin_, &Engine::error_handler, this) == KIN_SUCCESS;
+    if (!ok) {
+      release();
+      throw std::runtime_error("KINSOL: set-up failed");
+    }
+  }
+
+  ~Engine() { release(); }
+  Engine(const Engine&) = delete;
+  Engine& operator=(const Engine&) = delete;
+
+  const System& system() const { return system_; }
+  const Model& model() const { return model_; }
+  const SolverOptions& options() const { return options_; }
+
+  void set_manoeuvre(const Manoeuvre& m) {
+    system_ = System(model_, m);
+    cache_valid_ = false;
+  }
+
+  /// Newton on [F(y); b.y - c] = 0 starting from y; y holds the last iterate.
+  CorrectorOutcome correct(Vec& y, const Vec& b, double c, int max_iterations, bool line_search) {
+    border_ = b;
+    border_rhs_ = c;
+    Eigen::Map<Vec> yv(N_VGetArrayPointer(y_));
+    yv = y;
+    KINSetNumMaxIters(kin_, max_iterations);
+    const long evaluations_before = evaluations_;
+    CorrectorOutcome out;
+    out.flag = KINSol(kin_, y_, line_search ? KIN_LINESEARCH : KIN_NONE, scale_, scale_);
+    long iterations = 0;
+    KINGetNumNonlinSolvIters(kin_, &iterations);
+    out.iterations = static_cast<int>(iterations);
+    y = yv;
+    // Accept only what we verify ourselves: KINSOL reports KIN_STEP_LT_STPTOL
+    // as a success even when the residual is large (NUMERICS.md).
+    out.feasibility = evaluate(y);
+    if (out.feasibility.ok()) {
+      const double border_residual = std::abs(border_.dot(y) - border_rhs_);
+      out.residual_norm = std::max(residual_.cwiseAbs().maxCoeff(), border_residual);
+      out.converged = out.flag >= 0 && std::isfinite(out.residual_norm) &&
+                      out.residual_norm <= options_.residual_tolerance && y.allFinite();
+    }
+    out.evaluations = static_cast<int>(evaluations_ - evaluations_before);
+    return out;
+  }
+
+  /// Residual and exact Jacobian at y into the cache (free if y is cached).
+  Feasibility evaluate(const Vec& y) {
+    if (cache_valid_ && std::memcmp(y.data(), cache_y_.data(), sizeof(double) * M) == 0) return cache_feasibility_;
+    using AD = Dual<M>;
+    typename System::template Point<AD> ya;
+    for (int i = 0; i < M; ++i) ya[i] = AD(y[i], M, i);
+    typename System::template Residual<AD> Fa;
+    cache_feasibility_ = system_(ya, Fa);
+    if (cache_feasibility_.ok()) {
+      for (int i = 0; i < N; ++i) {
+        residual_[i] = Fa[i].value();
+        jacobian_.row(i) = Fa[i].derivatives().transpose();
+      }
+      if (!residual_.allFinite() || !jacobian_.allFinite()) cache_feasibility_ = {Feasibility::Code::non_finite, 0};
+    }
+    cache_y_ = y;
+    cache_valid_ = true;
+    ++evaluations_;
+    return cache_feasibility_;
+  }
+
+  const Res& residual() const { return residual_; }
+  const Jac& jacobian() const { return jacobian_; }
+
+  /// Unit tangent t at the cached point: [J; b^T] t = e_M, oriented so b . t > 0.
+  /// False if the bordered matrix is singular.
+  bool tangent(const Vec& b, Vec& t) const {
+    Square A;
+    A.template topRows<N>() = jacobian_;
+    A.row(N) = b.transpose();
+    const Eigen::PartialPivLU<Square> lu(A);
+    const double det = lu.determinant();
+    if (!(std::abs(det) > 0.0) || !std::isfinite(det)) return false;
+    t = lu.solve(Vec::Unit(N));
+    const double n = t.norm();
+    if (!(n > 0.0) || !std::isfinite(n)) return false;
+    t /= n;
+    return true;
+  }
+
+  /// The sign of det(dF/dz) at the cached point: constant along a branch
+  /// between folds.
+  int jacobian_sign() const {
+    const Eigen::Matrix<double, N, N> Jz = jacobian_.template leftCols<N>();
+    const double det = Jz.partialPivLu().determinant();
+    return det > 0.0 ? 1 : (det < 0.0 ? -1 : 0);
+  }
+
+  long evaluations() const { return evaluations_; }
+  const char* last_message() const { return message_; }
+
+ private:
+  static int system_function(N_Vector yv, N_Vector fv, void* user) {
+    auto* self = static_cast<Engine*>(user);
+    const Eigen::Map<const Vec> y(N_VGetArrayPointer(yv));
+    Eigen::Map<Vec> f(N_VGetArrayPointer(fv));
+    if (!self->evaluate(y).ok()) return 1;  // recoverable: KINSOL halves the step
+    f.template head<N>() = self->residual_;
+    f[N] = self->border_.dot(y) - self->border_rhs_;
+    return f.allFinite() ? 0 : 1;
+  }
+
+  static int jacobian_function(N_Vector yv, N_Vector, SUNMatrix J, void* user, N_Vector, N_Vector) {
+    auto* self = static_cast<Engine*>(user);
+    const Eigen::Map<const Vec> y(N_VGetArrayPointer(yv));
+    if (!self->evaluate(y).ok()) return 1;
+    Eigen::Map<Square> A(SUNDenseMatrix_Data(J));  // column-major, contiguous
+    A.template topRows<N>() = self->jacobian_;
+    A.row(N) = self->border_.transpose();
+    return 0;
+  }
+
+  static void error_handler(int, const char*, const char*, char* msg, void* user) {
+    auto* self = static_cast<Engine*>(user);
+    std::strncpy(self->message_, msg ? msg : "", sizeof(self->message_) - 1);
+    self->message_[sizeof(self->message_) - 1] = '\0';
+  }
+
+  void release() {
+    if (kin_) KINFree(&kin_);
+    if (linear_solver_) SUNLinSolFree(linear_solver_);
+    if (matrix_) SUNMatDestroy(matrix_);
+    if (scale_) N_VDestroy(scale_);
+    if (y_) N_VDestroy(y_);
+    if (ctx_) SUNContext_Free(&ctx_);
+    kin_ = nullptr;
+    linear_solver_ = nullptr;
+    matrix_ = nullptr;
+    scale_ = nullptr;
+    y_ = nullptr;
+  }
+
+  Model model_;
+  System system_;
+  SolverOptions options_;
+
+  SUNContext ctx_ = nullptr;
+  void* kin_ = nullptr;
+  N_Vector y_ = nullptr;
+  N_Vector scale_ = nullptr;
+  SUNMatrix matrix_ = nullptr;
+  SUNLinearSolver linear_solver_ = nullptr;
+
+  Vec border_ = Vec::Unit(N);
+  double border_rhs_ = 0.0;
+
+  bool cache_valid_ = false;
+  Vec cache_y_ = Vec::Zero();
+  Feasibility cache_feasibility_;
+  Res residual_ = Res::Zero();
+  Jac jacobian_ = Jac::Zero();
+  long evaluations_ = 0;
+  char message_[256] = {0};
+};
+
+}  // namespace cornering::detail

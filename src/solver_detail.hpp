@@ -1,0 +1,30 @@
+// Helpers shared by the solver and the continuation driver (internal).
+#pragma once
+
+#include "cornering/stability.hpp"
+#include "cornering/steady_state_result.hpp"
+#include "cornering/system.hpp"
+#include "engine.hpp"
+
+#include <string>
+
+namespace cornering::detail {
+
+std::string format_number(double x);
+std::string kinsol_flag_name(int flag);
+/// "at ay = ... m/s^2: <why the corrector failed>"
+std::string failure_message(const CorrectorOutcome& out, double ay, double tolerance);
+
+/// The reported state at a solved point y of a system.
+template <class System>
+SteadyState state_at(const System& system, const typename System::template Point<double>& y) {
+  const Kinematics<double> k = system.unpack(y);
+  Forces<double> f;
+  typename System::template Residual<double> F;
+  system(y, F, &f);
+  SteadyState s = make_steady_state(system.manoeuvre(), k, f);
+  s.stable = lateral_stability(system.model(), k).stable;
+  return s;
+}
+
+}  // namespace cornering::detail

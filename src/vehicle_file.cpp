@@ -1,0 +1,430 @@
+// Vehicle files (TOML, toml++): a schema of every key, its type, unit and range.
+#include "cornering/vehicle_file.hpp"
+
+#include <toml++/toml.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <sstream>
+#include <tuple>
+
+namespace cornering {
+
+VehicleFileError::VehicleFileError(std::string file, std::string key, const std::string& message, int line,
+                                   int column)
+    : std::runtime_error([&] {
+        std::string where = file;
+        if (line > 0) where += ":" + std::to_string(line) + (column > 0 ? ":" + std::to_string(column) : "");
+        return where + ": " + (key.empty() ? "" : key + ": ") + message;
+      }()),
+      file_(std::move(file)),
+      key_(std::move(key)),
+      line_(line),
+      column_(column) {}
+
+namespace {
+
+constexpr double inf = std::numeric_limits<double>::infinity();
+
+/// An allowed interval, open or closed at each end.
+struct Range {
+  double lo = -inf;
+  bool lo_open = true;
+  double hi = inf;
+  bool hi_open = true;
+
+  bool contains(double x) const {
+    if (!std::isfinite(x)) return false;
+    if (lo_open ? !(x > lo) : !(x >= lo)) return false;
+    if (hi_open ? !(x < hi) : !(x <= hi)) return false;
+    return true;
+  }
+  std::string text() const {
+    auto num = [](double x) {
+      std::ostringstream s;
+      s << x;
+      return s.str();
+    };
+    if (lo != -inf && hi != inf) {
+      return "in " + std::string(lo_open ? "(" : "[") + num(lo) + ", " + num(hi) + (hi_open ? ")" : "]");
+    }
+    if (lo != -inf) return std::string(lo_open ? "> " : ">= ") + num(lo);
+    if (hi != inf) return std::string(hi_open ? "< " : "<= ") + num(hi);
+    return "finite";
+  }
+};
+
+constexpr Range positive{0.0, true, inf, true};
+constexpr Range non_negative{0.0, false, inf, true};
+constexpr Range non_positive{-inf, true, 0.0, false};
+constexpr Range any_finite{};
+
+enum class Kind { number, text };
+
+struct KeySpec {
+  const char* key;
+  Kind kind;
+  const char* what;  // meaning and unit, for messages
+  Range range;
+  double* (*field)(Vehicle&);
+};
+
+#define CORNERING_FIELD(expr) [](Vehicle& v) -> double* { return &v.expr; }
+
+// Every key of a vehicle file, in file order. Ranges carry a physical reason:
+// masses, inertia, lengths and stiffnesses are positive; friction falls with
+// load (q1 <= 0) from a positive value (q2 > 0); the slip stiffness peaks at a
+// positive load (q3, q4 > 0); the Magic Formula shape needs 0 < C < 2 for a
+// force that rises and saturates, and E <= 1 for a curve that does not fold.
+const KeySpec kSchema[] = {
+    {"name", Kind::text, "vehicle name (a non-empty string)", any_finite, nullptr},
+    {"gravity", Kind::number, "gravitational acceleration g [m/s^2]", positive, CORNERING_FIELD(gravity)},
+    {"body.mass", Kind::number, "vehicle mass m [kg]", positive, CORNERING_FIELD(body.mass)},
+    {"body.yaw_inertia", Kind::number, "yaw moment of inertia J [kg m^2]", positive,
+     CORNERING_FIELD(body.yaw_inertia)},
+    {"body.cg_to_front_axle", Kind::number, "distance a1 of G from the front axle [m]", positive,
+     CORNERING_FIELD(body.cg_to_front_axle)},
+    {"body.cg_to_rear_axle", Kind::number, "distance a2 of G from the rear axle [m]", positive,
+     CORNERING_FIELD(body.cg_to_rear_axle)},
+    {"body.cg_height", Kind::number, "height h of G [m]", positive, CORNERING_FIELD(body.cg_height)},
+    {"body.drag_area", Kind::number, "drag area rho*S*Cx [kg/m]", non_negative, CORNERING_FIELD(body.drag_area)},
+    {"front_axle.track", Kind::number, "front track t1 [m]", positive, CORNERING_FIELD(front_axle.track)},
+    {"front_axle.roll_centre_height", Kind::number, "front roll-centre height d1 [m]", any_finite,
+     CORNERING_FIELD(front_axle.roll_centre_height)},
+    {"front_axle.roll_stiffness", Kind::number, "front roll stiffness k1 [N m/rad]", positive,
+     CORNERING_FIELD(front_axle.roll_stiffness)},
+    {"front_axle.rolling_radius", Kind::number, "front rolling radius R1 [m]", positive,
+     CORNERING_FIELD(front_axle.rolling_radius)},
+    {"rear_axle.track", Kind::number, "rear track t2 [m]", positive, CORNERING_FIELD(rear_axle.track)},
+    {"rear_axle.roll_centre_height", Kind::number, "rear roll-centre height d2 [m]", any_finite,
+     CORNERING_FIELD(rear_axle.roll_centre_height)},
+    {"rear_axle.roll_stiffness", Kind::number, "rear roll stiffness k2 [N m/rad]", positive,
+     CORNERING_FIELD(rear_axle.roll_stiffness)},
+    {"rear_axle.rolling_radius", Kind::number, "rear rolling radius R2 [m]", positive,
+     CORNERING_FIELD(rear_axle.rolling_radius)},
+    {"drivetrain.driven_axle", Kind::text, "driven axle (\"rear\": the model is rear-wheel drive)", any_finite,
+     nullptr},
+    {"drivetrain.differential", Kind::text, "differential (\"locked\" or \"open\")", any_finite, nullptr},
+    {"front_tyre.q1", Kind::number, "front tyre friction slope q1 [1/N]", non_positive, CORNERING_FIELD(front_tyre.q1)},
+    {"front_tyre.q2", Kind::number, "front tyre friction at zero load q2 [-]", positive, CORNERING_FIELD(front_tyre.q2)},
+    {"front_tyre.q3", Kind::number, "front tyre largest slip stiffness q3 [N/rad]", positive,
+     CORNERING_FIELD(front_tyre.q3)},
+    {"front_tyre.q4", Kind::number, "front tyre load of largest slip stiffness q4 [N]", positive,
+     CORNERING_FIELD(front_tyre.q4)},
+    {"front_tyre.C", Kind::number, "front tyre shape factor C [-]", Range{0.0, true, 2.0, true},
+     CORNERING_FIELD(front_tyre.C)},
+    {"front_tyre.E", Kind::number, "front tyre curvature factor E [-]", Range{-inf, true, 1.0, false},
+     CORNERING_FIELD(front_tyre.E)},
+    {"rear_tyre.q1", Kind::number, "rear tyre friction slope q1 [1/N]", non_positive, CORNERING_FIELD(rear_tyre.q1)},
+    {"rear_tyre.q2", Kind::number, "rear tyre friction at zero load q2 [-]", positive, CORNERING_FIELD(rear_tyre.q2)},
+    {"rear_tyre.q3", Kind::number, "rear tyre largest slip stiffness q3 [N/rad]", positive,
+     CORNERING_FIELD(rear_tyre.q3)},
+    {"rear_tyre.q4", Kind::number, "rear tyre load of largest slip stiffness q4 [N]", positive,
+     CORNERING_FIELD(rear_tyre.q4)},
+    {"rear_tyre.C", Kind::number, "rear tyre shape factor C [-]", Range{0.0, true, 2.0, true},
+     CORNERING_FIELD(rear_tyre.C)},
+    {"rear_tyre.E", Kind::number, "rear tyre curvature factor E [-]", Range{-inf, true, 1.0, false},
+     CORNERING_FIELD(rear_tyre.E)},
+};
+
+#undef CORNERING_FIELD
+
+const char* const kSections[] = {"body", "front_axle", "rear_axle", "drivetrain", "front_tyre", "rear_tyre"};
+
+const KeySpec* find_spec(std::string_view key) {
+  for (const KeySpec& s : kSchema) {
+    if (key == s.key) return &s;
+  }
+  return nullptr;
+}
+
+bool is_section(std::string_view name) {
+  return std::find(std::begin(kSections), std::end(kSections), name) != std::end(kSections);
+}
+
+std::size_t edit_distance(std::string_view a, std::string_view b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diagonal = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diagonal = up;
+    }
+  }
+  return row[b.size()];
+}
+
+std::string unknown_key_message(std::string_view key) {
+  std::string best;
+  std::size_t best_distance = 4;  // suggest only close matches
+  for (const KeySpec& s : kSchema) {
+    const std::size_t d = edit_distance(key, s.key);
+    if (d < best_distance) {
+      best_distance = d;
+      best = s.key;
+    }
+  }
+  std::string m = "unknown key";
+  if (!best.empty()) m += " (did you mean " + best + "?)";
+  return m + "; a vehicle file holds exactly the keys of data/vehicles/compact_rwd.toml";
+}
+
+std::string format_value(double x) {
+  char buffer[40];
+  std::snprintf(buffer, sizeof buffer, "%.10g", x);
+  return buffer;
+}
+
+std::string node_type_name(const toml::node& n) {
+  switch (n.type()) {
+    case toml::node_type::string: return "a string";
+    case toml::node_type::integer: return "an integer";
+    case toml::node_type::floating_point: return "a number";
+    case toml::node_type::boolean: return "a boolean";
+    case toml::node_type::table: return "a table";
+    case toml::node_type::array: return "an array";
+    case toml::node_type::date: return "a date";
+    case toml::node_type::time: return "a time";
+    case toml::node_type::date_time: return "a date-time";
+    default: return "nothing";
+  }
+}
+
+/// Where each key was found, for messages.
+using LineMap = std::map<std::string, std::pair<int, int>>;
+
+[[noreturn]] void fail(const std::string& source, const std::string& key, const std::string& message,
+                       const LineMap* lines = nullptr) {
+  int line = 0, column = 0;
+  if (lines) {
+    auto it = lines->find(key);
+    if (it != lines->end()) std::tie(line, column) = it->second;
+  }
+  throw VehicleFileError(source, key, message, line, column);
+}
+
+/// Rejects every key or table the schema does not know.
+void check_unknown_keys(const toml::table& root, const std::string& source) {
+  for (const auto& [k, node] : root) {
+    const std::string key(k.str());
+    const int line = static_cast<int>(node.source().begin.line);
+    const int column = static_cast<int>(node.source().begin.column);
+    if (const toml::table* section = node.as_table()) {
+      if (!is_section(key)) throw VehicleFileError(source, key, "unknown table [" + key + "]", line, column);
+      for (const auto& [k2, node2] : *section) {
+        const std::string dotted = key + "." + std::string(k2.str());
+        if (!find_spec(dotted)) {
+          throw VehicleFileError(source, dotted, unknown_key_message(dotted),
+                                 static_cast<int>(node2.source().begin.line),
+                                 static_cast<int>(node2.source().begin.column));
+        }
+      }
+    } else if (!find_spec(key) || is_section(key)) {
+      throw VehicleFileError(source, key, unknown_key_message(key), line, column);
+    }
+  }
+}
+
+const toml::node* lookup(const toml::table& root, std::string_view dotted) {
+  return root.at_path(dotted).node();
+}
+
+void check_range(const KeySpec& s, double value, const std::string& source, const LineMap* lines) {
+  if (!s.range.contains(value)) {
+    const std::string expected = s.range.text();
+    fail(source, s.key,
+         "expected " + std::string(s.what) + (expected == "finite" ? " as a finite number" : " " + expected) +
+             ", got " + format_value(value),
+         lines);
+  }
+}
+
+/// Cross-checks between keys, after each is in range.
+void check_consistency(const Vehicle& v, const std::string& source, const LineMap* lines) {
+  const double h = v.body.cg_height;
+  if (!(v.front_axle.roll_centre_height < h)) {
+    fail(source, "front_axle.roll_centre_height",
+         "the roll centre must lie below the centre of mass (body.cg_height = " + format_value(h) + " m), got " +
+             format_value(v.front_axle.roll_centre_height) + " m",
+         lines);
+  }
+  if (!(v.rear_axle.roll_centre_height < h)) {
+    fail(source, "rear_axle.roll_centre_height",
+         "the roll centre must lie below the centre of mass (body.cg_height = " + format_value(h) + " m), got " +
+             format_value(v.rear_axle.roll_centre_height) + " m",
+         lines);
+  }
+  // Friction mu = q1 Fz + q2 must stay positive over every load a tyre can
+  // carry in steady state: up to the whole axle load, when the other wheel lifts.
+  const DerivedQuantities q = derive(v);
+  const struct {
+    const char* key;
+    const TyreParameters& tyre;
+    double axle_load;
+  } tyres[] = {{"front_tyre.q1", v.front_tyre, 2.0 * q.Fz0_1}, {"rear_tyre.q1", v.rear_tyre, 2.0 * q.Fz0_2}};
+  for (const auto& t : tyres) {
+    const double mu = friction_coefficient(t.tyre, t.axle_load);
+    if (!(mu > 0.0)) {
+      fail(source, t.key,
+           "friction q1 Fz + q2 must stay > 0 up to the axle load Fz = " + format_value(t.axle_load) +
+               " N, but it is " + format_value(mu) + " there (q1 = " + format_value(t.tyre.q1) +
+               ", q2 = " + format_value(t.tyre.q2) + ")",
+           lines);
+    }
+  }
+}
+
+void validate_impl(const Vehicle& v, const std::string& source, const LineMap* lines) {
+  if (v.name.empty()) fail(source, "name", "expected a non-empty string", lines);
+  Vehicle copy = v;
+  for (const KeySpec& s : kSchema) {
+    if (s.field) check_range(s, *s.field(copy), source, lines);
+  }
+  check_consistency(v, source, lines);
+}
+
+/// Parses an override value: a number for numeric keys, the text itself for
+/// string keys (quotes optional).
+void apply_override(toml::table& root, const KeyOverride& o) {
+  const std::string source = "--set " + o.first + "=" + o.second;
+  const KeySpec* spec = find_spec(o.first);
+  if (!spec) throw VehicleFileError(source, o.first, unknown_key_message(o.first));
+  const std::size_t dot = o.first.find('.');
+  toml::table* table = &root;
+  std::string leaf = o.first;
+  if (dot != std::string::npos) {
+    const std::string section = o.first.substr(0, dot);
+    leaf = o.first.substr(dot + 1);
+    if (!root.contains(section)) root.insert(section, toml::table{});
+    table = root[section].as_table();
+    if (!table) throw VehicleFileError(source, section, "is not a table in the vehicle file");
+  }
+  if (spec->kind == Kind::text) {
+    std::string text = o.second;
+    if (text.size() >= 2 && text.front() == '"' && text.back() == '"') text = text.substr(1, text.size() - 2);
+    table->insert_or_assign(leaf, text);
+    return;
+  }
+  const char* begin = o.second.c_str();
+  char* end = nullptr;
+  errno = 0;
+  const double x = std::strtod(begin, &end);
+  if (o.second.empty() || end != begin + o.second.size() || errno == ERANGE) {
+    throw VehicleFileError(source, o.first, "expected " + std::string(spec->what) + " as a number, got \"" +
+                                                o.second + "\"");
+  }
+  if (!spec->range.contains(x)) {
+    throw VehicleFileError(source, o.first,
+                           "expected " + std::string(spec->what) + " " + spec->range.text() + ", got " + o.second);
+  }
+  table->insert_or_assign(leaf, x);
+}
+
+Vehicle from_table(const toml::table& root, const std::string& source) {
+  check_unknown_keys(root, source);
+  LineMap lines;
+  Vehicle v;
+  for (const KeySpec& s : kSchema) {
+    const toml::node* node = lookup(root, s.key);
+    if (!node) {
+      const std::string key(s.key);
+      const std::size_t dot = key.find('.');
+      const std::string section = dot == std::string::npos ? "" : key.substr(0, dot);
+      const std::string hint = section.empty() || root.contains(section)
+                                   ? ""
+                                   : " (the whole table [" + section + "] is missing)";
+      fail(source, s.key, "missing key: " + std::string(s.what) + hint);
+    }
+    lines[s.key] = {static_cast<int>(node->source().begin.line), static_cast<int>(node->source().begin.column)};
+    if (s.kind == Kind::text) {
+      const auto* text = node->as_string();
+      if (!text) fail(source, s.key, "expected " + std::string(s.what) + ", got " + node_type_name(*node), &lines);
+      const std::string value = text->get();
+      const std::string key(s.key);
+      if (key == "name") {
+        v.name = value;
+      } else if (key == "drivetrain.driven_axle") {
+        if (value != "rear") {
+          fail(source, s.key, "expected \"rear\" (the model drives the rear axle), got \"" + value + "\"", &lines);
+        }
+      } else if (key == "drivetrain.differential") {
+        if (value == "locked") {
+          v.differential = Differential::locked;
+        } else if (value == "open") {
+          v.differential = Differential::open;
+        } else {
+          fail(source, s.key, "expected \"locked\" or \"open\", got \"" + value + "\"", &lines);
+        }
+      }
+      continue;
+    }
+    double value = 0.0;
+    if (const auto* f = node->as_floating_point()) {
+      value = f->get();
+    } else if (const auto* i = node->as_integer()) {
+      value = static_cast<double>(i->get());
+    } else {
+      fail(source, s.key, "expected " + std::string(s.what) + " as a number, got " + node_type_name(*node),
+           &lines);
+    }
+    check_range(s, value, source, &lines);
+    *s.field(v) = value;
+  }
+  validate_impl(v, source, &lines);
+  return v;
+}
+
+}  // namespace
+
+Vehicle parse_vehicle(std::string_view text, const std::string& source, const std::vector<KeyOverride>& overrides) {
+  toml::table root;
+  try {
+    root = toml::parse(text, source);
+  } catch (const toml::parse_error& e) {
+    throw VehicleFileError(source, "", "TOML syntax error: " + std::string(e.description()),
+                           static_cast<int>(e.source().begin.line), static_cast<int>(e.source().begin.column));
+  }
+  for (const KeyOverride& o : overrides) apply_override(root, o);
+  return from_table(root, source);
+}
+
+Vehicle read_vehicle_file(const std::string& path, const std::vector<KeyOverride>& overrides) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw VehicleFileError(path, "", "is a directory, not a vehicle file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw VehicleFileError(path, "", std::string("cannot open the vehicle file: ") + std::strerror(errno));
+  std::ostringstream buffer;
+  buffer << in.rdbuf();
+  if (in.bad()) throw VehicleFileError(path, "", "cannot read the vehicle file");
+  return parse_vehicle(buffer.str(), path, overrides);
+}
+
+void validate(const Vehicle& vehicle, const std::string& source) { validate_impl(vehicle, source, nullptr); }
+
+Vehicle reference_vehicle() { return parse_vehicle(reference_vehicle_toml(), "<built-in compact_rwd.toml>"); }
+
+std::vector<std::string> vehicle_keys() {
+  std::vector<std::string> keys;
+  for (const KeySpec& s : kSchema) keys.emplace_back(s.key);
+  return keys;
+}
+
+double vehicle_value(const Vehicle& vehicle, std::string_view key) {
+  const KeySpec* s = find_spec(key);
+  if (!s || !s->field) throw VehicleFileError("<vehicle>", std::string(key), "is not a numeric vehicle key");
+  Vehicle copy = vehicle;
+  return *s->field(copy);
+}
+
+}  // namespace cornering
