@@ -156,3 +156,91 @@ void check_output_path_or_fail(const std::string& path) {
   }
 }
 }  // namespace cornering::cli
+
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
+
+#include <cstdio>
+
+namespace cornering::cli {
+
+void add_study_options(CLI::App& app, StudyArgs& args) {
+  app.add_option("--vary", args.vary,
+                 "Vary a vehicle key: N values from START to STOP, e.g. rear_axle.roll_stiffness=20000:40000:5 "
+                 "(repeatable: every combination)")
+      ->type_name("KEY=START:STOP:N");
+  app.add_option("--jobs", args.jobs, "Threads for the variants of a study; 0: all cores")
+      ->check(CLI::Range(0, 1024))
+      ->default_str("0")
+      ->type_name("N");
+}
+
+Study make_study(const ModelArgs& model, const StudyArgs& args) {
+  Study s;
+  std::vector<VaryRange> ranges;
+  for (const std::string& v : args.vary) {
+    try {
+      ranges.push_back(parse_vary(v));
+    } catch (const std::invalid_argument& e) {
+      throw Failure(kUsageError, e.what());
+    }
+    for (const std::string& k : s.keys) {
+      if (k == ranges.back().key) throw Failure(kUsageError, "--vary " + v + ": the key " + k + " is varied twice");
+    }
+    s.keys.push_back(ranges.back().key);
+  }
+  s.variants = study_variants(ranges);
+  s.vehicles.reserve(s.variants.size());
+  for (const Variant& variant : s.variants) s.vehicles.push_back(load_vehicle(model, variant.overrides));
+  return s;
+}
+
+std::string describe(const Manoeuvre& m) {
+  switch (m.kind) {
+    case ManoeuvreKind::constant_speed: return "speed u = " + format_double(m.held) + " m/s";
+    case ManoeuvreKind::constant_steer: {
+      char buffer[64];
+      std::snprintf(buffer, sizeof buffer, "steer delta = %.6g deg", m.held * 180.0 / 3.14159265358979323846);
+      return buffer;
+    }
+    case ManoeuvreKind::constant_radius: return "radius R = " + format_double(m.held) + " m";
+  }
+  return "?";
+}
+
+Progress::Progress(std::size_t total, const char* what)
+    : total_(total), what_(what), enabled_(total > 1 && ::isatty(STDERR_FILENO) == 1) {}
+
+Progress::~Progress() {
+  if (enabled_) std::fprintf(stderr, "\r\033[K");
+}
+
+void Progress::step() {
+  ++done_;
+  if (!enabled_) return;
+  const int width = 30;
+  const int filled = static_cast<int>(width * done_ / total_);
+  std::fprintf(stderr, "\r%s [%.*s%*s] %zu/%zu", what_, filled, "==============================", width - filled,
+               "", done_, total_);
+  std::fflush(stderr);
+}
+
+}  // namespace cornering::cli
+
+#include <fstream>
+#include <sstream>
+
+namespace cornering::cli {
+std::string read_text_file(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw Failure(kUsageError, path + ": is a directory, not a file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw Failure(kUsageError, "cannot read " + path + ": " + std::strerror(errno));
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+}  // namespace cornering::cli

@@ -70,3 +70,48 @@ namespace cornering::cli {
 /// check_output_path, mapping failure to kIoError.
 void check_output_path_or_fail(const std::string& path);
 }  // namespace cornering::cli
+
+namespace cornering::cli {
+
+/// --vary KEY=START:STOP:N (repeatable) and --jobs N.
+struct StudyArgs {
+  std::vector<std::string> vary;
+  int jobs = 0;
+};
+void add_study_options(CLI::App& app, StudyArgs& args);
+
+/// The variants of a study with their vehicles, all validated up front.
+struct Study {
+  std::vector<std::string> keys;  ///< the varied keys: one CSV column each
+  std::vector<Variant> variants;  ///< one (with no overrides) when nothing varies
+  std::vector<Vehicle> vehicles;  ///< one per variant
+};
+Study make_study(const ModelArgs& model, const StudyArgs& args);
+
+/// "speed u = 20 m/s", "steer delta = 5 deg", "radius R = 35 m"
+std::string describe(const Manoeuvre& m);
+
+/// A progress bar on stderr, drawn only when stderr is a terminal.
+class Progress {
+ public:
+  Progress(std::size_t total, const char* what);
+  ~Progress();
+  void step();
+
+ private:
+  std::size_t total_;
+  std::size_t done_ = 0;
+  const char* what_;
+  bool enabled_;
+};
+
+}  // namespace cornering::cli
+
+namespace cornering::cli {
+/// The whole text of an input file (kUsageError if it cannot be read).
+std::string read_text_file(const std::string& path);
+/// plot_curves, mapping PlotError to exit codes.
+void plot_or_fail(const std::string& csv_text, const std::string& output, const PlotOptions& options);
+/// Renders a figure of `cornering paper --plot` beside its CSV.
+void plot_paper_figure(const std::string& csv_path, const std::string& file, const std::string& title);
+}  // namespace cornering::cli

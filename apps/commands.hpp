@@ -12,5 +12,8 @@ using Command = std::function<int()>;
 
 Command add_solve(CLI::App& app);
 Command add_coeffs(CLI::App& app);
+Command add_sweep(CLI::App& app);
+Command add_paper(CLI::App& app);
+Command add_plot(CLI::App& app);
 
 }  // namespace cornering::cli

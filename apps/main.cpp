@@ -15,6 +15,9 @@ int main(int argc, char** argv) {
   std::map<std::string, Command> commands;
   commands["solve"] = add_solve(app);
   commands["coeffs"] = add_coeffs(app);
+  commands["sweep"] = add_sweep(app);
+  commands["paper"] = add_paper(app);
+  commands["plot"] = add_plot(app);
 
   try {
     app.parse(argc, argv);

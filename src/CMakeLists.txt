@@ -16,6 +16,8 @@ add_library(cornering
   continuation.cpp
   csv.cpp
   output.cpp
+  plot.cpp
+  study.cpp
   solver.cpp
   vehicle_file.cpp
   ${reference_cpp})
@@ -30,6 +32,6 @@ target_compile_features(cornering PUBLIC cxx_std_17)
 target_link_libraries(cornering
   PUBLIC Eigen3::Eigen
   PRIVATE SUNDIALS::kinsol SUNDIALS::nvecserial SUNDIALS::sunmatrixdense SUNDIALS::sunlinsoldense
-          tomlplusplus::tomlplusplus)
+          tomlplusplus::tomlplusplus Threads::Threads)
 target_compile_options(cornering PRIVATE -Wall -Wextra -Wpedantic)
 set_target_properties(cornering PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -336,15 +336,19 @@ class Driver {
     }
     const double ay0 = opt_.ay_start;
     const int turn = man.turn_sign();
+    // At constant steer or radius ay turns with the manoeuvre: the end ay is
+    // taken in that direction whatever its sign.
+    std::optional<double> ay_end = opt_.ay_end;
+    if (ay_end && turn != 0) ay_end = turn * std::abs(*ay_end);
     double dir = turn != 0 ? turn : 1.0;
-    if (opt_.ay_end) {
-      if (*opt_.ay_end == ay0) {
+    if (ay_end) {
+      if (*ay_end == ay0) {
         dir = 0.0;
       } else {
-        dir = *opt_.ay_end > ay0 ? 1.0 : -1.0;
+        dir = *ay_end > ay0 ? 1.0 : -1.0;
       }
     }
-    for (double ay : {ay0, opt_.ay_end.value_or(ay0)}) {
+    for (double ay : {ay0, ay_end.value_or(ay0)}) {
       if (auto why = check_ay(man, ay)) {
         stop(StopReason::invalid_request, *why);
         fail_pending_targets(curve_->stop_message);
@@ -378,7 +382,7 @@ class Driver {
       stop(StopReason::reached_ay_end, "the end ay equals the start ay");
       return;
     }
-    const double lambda_end = opt_.ay_end ? *opt_.ay_end / g() : 0.0;
+    const double lambda_end = ay_end ? *ay_end / g() : 0.0;
     const double cos_max_turn = std::cos(opt_.max_turn_deg * 3.14159265358979323846 / 180.0);
     double ds = opt_.initial_step;
     int folds = 0;
@@ -433,7 +437,7 @@ class Driver {
         }
         const bool ascending = t[N] * dir > 0.0;
         if (ascending) intercept_targets(y, t, y_fold, (y_fold - y).norm(), dir);
-        if (opt_.ay_end && ascending && (y_fold[N] - lambda_end) * dir >= 0.0) {
+        if (ay_end && ascending && (y_fold[N] - lambda_end) * dir >= 0.0) {
           Vec y_end;
           if (intercept(y, t, y_fold, (y_fold - y).norm(), lambda_end, y_end)) {
             Vec t_end;
@@ -458,7 +462,7 @@ class Driver {
         from_s = 0.0;
       } else if (t[N] * dir > 0.0) {
         intercept_targets(y, t, y_new, ds, dir);
-        if (opt_.ay_end && (y_new[N] - lambda_end) * dir >= 0.0) {
+        if (ay_end && (y_new[N] - lambda_end) * dir >= 0.0) {
           Vec y_end;
           if (intercept(y, t, y_new, ds, lambda_end, y_end)) {
             Vec t_end;

@@ -88,18 +88,19 @@ bool CsvWriter::state_fields(const SteadyState& s, double wheelbase) {
   return true;
 }
 
-bool CsvWriter::extra_fields(const std::vector<double>& extra) {
-  for (double v : extra) {
-    if (!std::isfinite(v)) return false;
+bool CsvWriter::extra_fields(const std::vector<std::string>& extra) {
+  if (extra.size() != extra_columns_.size()) return false;
+  for (const std::string& v : extra) {
+    if (v.find_first_of(",\n\r\"") != std::string::npos) return false;
   }
-  for (double v : extra) {
+  for (const std::string& v : extra) {
     text_ += ',';
-    number(v);
+    text_ += v;
   }
   return true;
 }
 
-bool CsvWriter::solve_row(const SteadyState& s, double wheelbase, const std::vector<double>& extra) {
+bool CsvWriter::solve_row(const SteadyState& s, double wheelbase, const std::vector<std::string>& extra) {
   const std::size_t mark = text_.size();
   if (!state_fields(s, wheelbase) || !extra_fields(extra)) {
     text_.resize(mark);
@@ -109,7 +110,7 @@ bool CsvWriter::solve_row(const SteadyState& s, double wheelbase, const std::vec
   return true;
 }
 
-bool CsvWriter::curve_row(int curve, const CurvePoint& p, double wheelbase, const std::vector<double>& extra) {
+bool CsvWriter::curve_row(int curve, const CurvePoint& p, double wheelbase, const std::vector<std::string>& extra) {
   const std::size_t mark = text_.size();
   text_ += std::to_string(curve);
   text_ += ',';

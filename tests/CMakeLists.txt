@@ -1,1 +1,14 @@
+# Catch2 v2 tests, one file per component (test_*.cpp), one ctest per TEST_CASE.
+find_package(Catch2 2 REQUIRED)
+include(Catch)
 
+file(GLOB test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+add_executable(cornering_tests main.cpp ${test_sources})
+target_link_libraries(cornering_tests PRIVATE cornering::cornering Catch2::Catch2)
+target_compile_options(cornering_tests PRIVATE -Wall -Wextra)
+target_compile_definitions(cornering_tests PRIVATE
+  CORNERING_CLI="$<TARGET_FILE:cornering_cli>"
+  CORNERING_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
+  CORNERING_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(cornering_tests cornering_cli)
+catch_discover_tests(cornering_tests)

@@ -23,7 +23,9 @@ namespace cornering {
 
 struct ContinuationOptions {
   double ay_start = 0.0;         ///< first point [m/s^2]; 0 is regular for every manoeuvre
-  std::optional<double> ay_end;  ///< stop on reaching it [m/s^2]; unset: follow through the fold
+  /// Stop on reaching it [m/s^2]; unset: follow through the fold. At constant
+  /// steer or radius ay turns with the manoeuvre and only |ay_end| counts.
+  std::optional<double> ay_end;
   double initial_step = 0.01;    ///< arclength of the first step (scaled units: ay / g, rad)
   double min_step = 1e-9;        ///< below this a failing step ends the curve
   double max_step = 0.02;        ///< about 0.2 m/s^2 of ay per point on straight stretches

@@ -25,15 +25,16 @@ std::string format_double(double x);
 /// Builds CSV text row by row into one reusable buffer.
 class CsvWriter {
  public:
-  /// Extra trailing columns (the varied keys of a parameter study).
+  /// Extra trailing columns (the varied keys of a parameter study, ...);
+  /// their fields are given per row as text.
   explicit CsvWriter(std::vector<std::string> extra_columns = {});
 
   void solve_header();
   void curve_header();
   /// A steady-state row; false (and nothing written) if a value is not finite.
-  bool solve_row(const SteadyState& s, double wheelbase, const std::vector<double>& extra = {});
+  bool solve_row(const SteadyState& s, double wheelbase, const std::vector<std::string>& extra = {});
   /// A curve row; the understeer gradient is written empty at a fold.
-  bool curve_row(int curve, const CurvePoint& p, double wheelbase, const std::vector<double>& extra = {});
+  bool curve_row(int curve, const CurvePoint& p, double wheelbase, const std::vector<std::string>& extra = {});
 
   const std::string& text() const { return text_; }
   void clear() { text_.clear(); }
@@ -43,7 +44,7 @@ class CsvWriter {
   void number(double x);
   void field(std::string_view s);
   bool state_fields(const SteadyState& s, double wheelbase);
-  bool extra_fields(const std::vector<double>& extra);
+  bool extra_fields(const std::vector<std::string>& extra);
 
   std::vector<std::string> extra_columns_;
   std::string text_;

@@ -1,0 +1,146 @@
+// `cornering paper -o DIR`: the data of the paper's figures 2-9 for the bundled car.
+#include "commands.hpp"
+
+#include <filesystem>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <tuple>
+
+namespace cornering::cli {
+
+namespace {
+
+constexpr double kDeg = 3.14159265358979323846 / 180.0;
+
+/// One figure: its manoeuvres, for one or two tyre models.
+struct Figure {
+  const char* file;
+  const char* title;
+  std::vector<TyreModel> tyres;
+  std::vector<Manoeuvre> manoeuvres;
+};
+
+// The speeds, steer angles and radii show the paper's findings: the
+// constant-speed curves differ with u; steer angles around and above 5 deg and
+// radii around and below 35 m separate where linear tyres fail at small ay.
+std::vector<Manoeuvre> speeds() {
+  return {Manoeuvre::constant_speed(10), Manoeuvre::constant_speed(20), Manoeuvre::constant_speed(30),
+          Manoeuvre::constant_speed(40)};
+}
+std::vector<Manoeuvre> steers() {
+  return {Manoeuvre::constant_steer(2 * kDeg), Manoeuvre::constant_steer(5 * kDeg),
+          Manoeuvre::constant_steer(8 * kDeg)};
+}
+std::vector<Manoeuvre> radii() {
+  return {Manoeuvre::constant_radius(20), Manoeuvre::constant_radius(35), Manoeuvre::constant_radius(60)};
+}
+std::vector<Manoeuvre> steers_and_radii() {
+  std::vector<Manoeuvre> m = steers();
+  for (const Manoeuvre& r : radii()) m.push_back(r);
+  return m;
+}
+
+std::vector<Figure> figures() {
+  const std::vector<TyreModel> linear = {TyreModel::linear};
+  const std::vector<TyreModel> both = {TyreModel::linear, TyreModel::magic_formula};
+  return {
+      {"fig2_handling_constant_speed_linear.csv", "Handling diagrams, linear tyres, constant speed", linear, speeds()},
+      {"fig3_xi_Mz2_constant_speed_linear.csv", "xi and Mz2, linear tyres, constant speed", linear, speeds()},
+      {"fig4_handling_Mz2_constant_steer_linear.csv", "Handling diagrams and Mz2, linear tyres, constant steer",
+       linear, steers()},
+      {"fig5_handling_Mz2_constant_radius_linear.csv", "Handling diagrams and Mz2, linear tyres, constant radius",
+       linear, radii()},
+      {"fig6_handling_constant_speed_linear_vs_mf.csv", "Handling diagrams, linear vs Magic Formula, constant speed",
+       both, speeds()},
+      {"fig7_handling_constant_steer_radius_linear_vs_mf.csv",
+       "Handling diagrams, linear vs Magic Formula, constant steer and constant radius", both, steers_and_radii()},
+      {"fig8_Mz2_constant_speed_linear_vs_mf.csv", "Mz2, linear vs Magic Formula, constant speed", both, speeds()},
+      {"fig9_Mz2_constant_steer_radius_linear_vs_mf.csv",
+       "Mz2, linear vs Magic Formula, constant steer and constant radius", both, steers_and_radii()},
+  };
+}
+
+struct PaperArgs {
+  std::string directory;
+  bool plot = false;
+};
+
+}  // namespace
+
+/// Linear-tyre curves of the figure set stop here (the paper plots them to
+/// about 0.8 g); Magic Formula curves go through their fold.
+constexpr double kLinearAyEnd = 8.0;
+
+int run_paper(const PaperArgs& args) {
+  std::error_code ec;
+  std::filesystem::create_directories(args.directory, ec);
+  if (ec) throw Failure(kIoError, "cannot create the folder " + args.directory + ": " + ec.message());
+  const Vehicle car = reference_vehicle();
+  const double l = derive(car).l;
+
+  // Each distinct (tyre, manoeuvre) curve is traced once and shared by the figures.
+  CurveTracer linear_tracer(Model(car, {TyreModel::linear}), [] {
+    ContinuationOptions o;
+    o.ay_end = kLinearAyEnd;
+    return o;
+  }());
+  ContinuationOptions mf_options;
+  mf_options.cancel = &interrupt_flag();
+  CurveTracer mf_tracer(Model(car, {TyreModel::magic_formula}), mf_options);
+  struct Key {
+    TyreModel tyre;
+    ManoeuvreKind kind;
+    double held;
+    bool operator<(const Key& o) const {
+      return std::tie(tyre, kind, held) < std::tie(o.tyre, o.kind, o.held);
+    }
+  };
+  std::map<Key, Curve> traced;
+  bool incomplete = false;
+  auto curve_of = [&](TyreModel t, const Manoeuvre& m) -> const Curve& {
+    const Key key{t, m.kind, m.held};
+    auto it = traced.find(key);
+    if (it == traced.end()) {
+      Curve c = (t == TyreModel::magic_formula ? mf_tracer : linear_tracer).trace(m);
+      if (!c.complete()) {
+        incomplete = true;
+        std::cerr << "cornering paper: " << to_string(t) << " " << describe(m) << ": " << c.stop_message << "\n";
+      }
+      it = traced.emplace(key, std::move(c)).first;
+    }
+    return it->second;
+  };
+
+  for (const Figure& fig : figures()) {
+    CsvWriter csv({"tyre"});
+    csv.curve_header();
+    int id = 0;
+    for (TyreModel t : fig.tyres) {
+      for (const Manoeuvre& m : fig.manoeuvres) {
+        const Curve& c = curve_of(t, m);
+        const std::vector<std::string> extra = {std::string(to_string(t))};
+        for (const CurvePoint& p : c.points) csv.curve_row(id, p, l, extra);
+        ++id;
+      }
+    }
+    const std::string path = (std::filesystem::path(args.directory) / fig.file).string();
+    write(path, csv.text());
+    std::cerr << path << ": " << fig.title << " (" << id << " curves)\n";
+    if (args.plot) plot_paper_figure(path, fig.file, fig.title);
+  }
+  if (interrupt_flag().load()) return kInterrupted;
+  return incomplete ? kNoSteadyState : kOk;
+}
+
+Command add_paper(CLI::App& app) {
+  auto args = std::make_shared<PaperArgs>();
+  CLI::App* sub = app.add_subcommand("paper", "Regenerate the data of the paper's figures 2-9 for the bundled car");
+  sub->add_option("-o,--output", args->directory, "Folder for the figure CSV files (created if missing)")
+      ->required()
+      ->type_name("DIR");
+  sub->add_flag("--plot", args->plot, "Also render each figure as an SVG beside its CSV (gnuplot)");
+  return [args]() -> int { return run_paper(*args); };
+}
+
+}  // namespace cornering::cli

@@ -1,0 +1,75 @@
+// `cornering plot`: draw a curves CSV with gnuplot.
+#include "commands.hpp"
+
+#include <iostream>
+#include <memory>
+
+namespace cornering::cli {
+
+void plot_or_fail(const std::string& csv_text, const std::string& output, const PlotOptions& options) {
+  try {
+    plot_curves(csv_text, output, options);
+  } catch (const PlotError& e) {
+    throw Failure(e.kind() == PlotError::Kind::bad_input ? kUsageError : kIoError, e.what());
+  }
+}
+
+void plot_paper_figure(const std::string& csv_path, const std::string& file, const std::string& title) {
+  // Figures 2, 6, 7: handling diagrams; 8, 9: Mz2; 3: xi and Mz2; 4, 5: both.
+  auto starts = [&](const char* prefix) { return file.rfind(prefix, 0) == 0; };
+  std::vector<std::string> views;
+  if (starts("fig3")) {
+    views = {"xi", "Mz2"};
+  } else if (starts("fig4") || starts("fig5")) {
+    views = {"delta_minus_l_rho", "Mz2"};
+  } else if (starts("fig8") || starts("fig9")) {
+    views = {"Mz2"};
+  } else {
+    views = {"delta_minus_l_rho"};
+  }
+  const std::string csv = read_text_file(csv_path);
+  const std::string stem = csv_path.substr(0, csv_path.size() - 4);
+  for (std::size_t i = 0; i < views.size(); ++i) {
+    PlotOptions o;
+    o.title = title;
+    o.y = views[i];
+    const std::string svg = stem + (i == 0 ? "" : "_" + views[i]) + ".svg";
+    plot_or_fail(csv, svg, o);
+    std::cerr << svg << "\n";
+  }
+}
+
+namespace {
+
+struct PlotArgs {
+  std::string input;
+  std::string output;
+  std::string y = "delta_minus_l_rho";
+  std::string title;
+};
+
+}  // namespace
+
+Command add_plot(CLI::App& app) {
+  auto args = std::make_shared<PlotArgs>();
+  CLI::App* sub = app.add_subcommand("plot", "Draw the curves of a sweep or paper CSV (gnuplot): PNG or SVG");
+  sub->add_option("curves", args->input, "CSV written by `cornering sweep` or `cornering paper`")
+      ->required()
+      ->type_name("CURVES.csv");
+  sub->add_option("-o,--output", args->output, "Picture to write: FILE.png or FILE.svg")->required()->type_name("FILE");
+  sub->add_option("--y", args->y,
+                  "Ordinate: delta_minus_l_rho (handling diagram, deg), Mz2 (N m), xi, understeer_gradient "
+                  "(deg/(m/s^2)), beta (deg), or any numeric column")
+      ->default_str("delta_minus_l_rho")
+      ->type_name("COLUMN");
+  sub->add_option("--title", args->title, "Title; default: from the quantity drawn")->type_name("TEXT");
+  return [args]() -> int {
+    PlotOptions o;
+    o.y = args->y;
+    o.title = args->title;
+    plot_or_fail(read_text_file(args->input), args->output, o);
+    return kOk;
+  };
+}
+
+}  // namespace cornering::cli
