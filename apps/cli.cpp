@@ -38,7 +38,8 @@ void add_model_options(CLI::App& app, ModelArgs& args) {
       ->check(CLI::IsMember({"locked", "open"}))
       ->type_name("KIND");
   app.add_flag("--no-mz2-load-coupling", args.no_mz2_load_coupling,
-               "Drop the Mz2 terms of the load transfer, eq. (16) (the paper's simpler model)");
+               "Drop the Mz2 terms of the load transfer, eq. (16) (the paper's simpler model)")
+      ->disable_flag_override();
   app.add_option("--set", args.set, "Override a vehicle-file key, e.g. rear_axle.roll_stiffness=30000 (repeatable)")
       ->type_name("KEY=VALUE")
       ->take_all()

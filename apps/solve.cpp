@@ -20,6 +20,13 @@ int run_solve(const SolveArgs& args) {
   for (double ay : args.ay) {
     if (!std::isfinite(ay)) throw Failure(kUsageError, "--ay " + format_double(ay) + ": expected finite numbers");
   }
+  for (const Manoeuvre& man : mans) {  // impossible requests are usage errors, found before any work
+    for (double ay : args.ay) {
+      if (auto why = check_ay(man, ay)) {
+        throw Failure(kUsageError, "--ay " + format_double(ay) + " with " + describe(man) + ": " + *why);
+      }
+    }
+  }
   const ModelOptions options = model_options(args.model);
   const Model model(load_vehicle(args.model), options);
   check_output_path_or_fail(args.output);
@@ -28,6 +35,7 @@ int run_solve(const SolveArgs& args) {
   CsvWriter csv;
   csv.solve_header();
   int failures = 0;
+  int solved = 0;
   for (const Manoeuvre& man : mans) {
     const std::vector<SolveResult> results = tracer.solve_on_branch(man, args.ay);
     for (const SolveResult& r : results) {
@@ -36,14 +44,17 @@ int run_solve(const SolveArgs& args) {
         ++failures;
         continue;
       }
-      if (!csv.solve_row(r.state, model.derived().l)) {
+      if (csv.solve_row(r.state, model.derived().l)) {
+        ++solved;
+      } else {
         std::cerr << "cornering solve: at ay = " << format_double(r.state.ay)
                   << " m/s^2 a reported value is not finite; the row is not written\n";
         ++failures;
       }
     }
   }
-  write(args.output, csv.text());
+  // Rows that solved are kept; when none did there is nothing to write.
+  if (solved > 0) write(args.output, csv.text());
   return failures == 0 ? kOk : kNoSteadyState;
 }
 

@@ -162,7 +162,8 @@ class Driver {
   CurvePoint make_point(const Vec& y, const Vec& t, PointKind kind, bool fold) {
     const System& sys = engine_.system();
     CurvePoint p;
-    p.state = detail::state_at(sys, y);
+    engine_.evaluate(y);  // free when y is the cached point, as it is after a solve
+    p.state = detail::state_at_cache(engine_);
     p.kind = kind;
     p.iterations = last_.iterations;
     p.residual_norm = last_.residual_norm;
@@ -306,7 +307,7 @@ class Driver {
         continue;
       }
       engine_.evaluate(y);
-      answer.state = detail::state_at(engine_.system(), y);
+      answer.state = detail::state_at_cache(engine_);
       answer.summary.status = SolveStatus::converged;
       answer.summary.iterations = last_.iterations;
       answer.summary.residual_evaluations = last_.evaluations;
@@ -387,6 +388,10 @@ class Driver {
     double ds = opt_.initial_step;
     int folds = 0;
     Vec y_new, t_new, y_fold, t_fold;
+    // Second-order predictor: y + ds t + ds^2/2 kappa, with the curvature
+    // kappa = dt/ds from the last two tangents. Its error is O(ds^3), so the
+    // corrector usually needs one Newton iteration instead of two.
+    Vec kappa = Vec::Zero();
     intercept_targets(y, t, y, 0.0, dir);
 
     for (;;) {
@@ -399,10 +404,12 @@ class Driver {
         break;
       }
       // Predictor and corrector.
-      bool accepted = point_at(y, t, ds, y_new) && engine_.tangent(t, t_new);
+      const Vec y_pred = y + ds * t + (0.5 * ds * ds) * kappa;
+      y_new = y_pred;
+      bool accepted = corrector(y_new, t, t.dot(y) + ds, opt_.corrector_max_iterations) && engine_.tangent(t, t_new);
       if (accepted) {
         const double turn_cos = t_new.dot(t);
-        const double correction = (y_new - (y + ds * t)).norm();
+        const double correction = (y_new - y_pred).norm();
         accepted = turn_cos >= cos_max_turn && correction <= ds;
       }
       if (!accepted) {
@@ -501,9 +508,9 @@ class Driver {
         break;
       }
 
-      engine_.evaluate(y_new);
-      emit(y_new, t_new, PointKind::regular);
       const int iterations = last_.iterations;
+      emit(y_new, t_new, PointKind::regular);
+      kappa = (t_new - t) / ds;
       y = y_new;
       t = t_new;
       // Grow the step after easy convergence; keep it where the curve turns.

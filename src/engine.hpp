@@ -123,12 +123,16 @@ class Engine {
     typename System::template Point<AD> ya;
     for (int i = 0; i < M; ++i) ya[i] = AD(y[i], M, i);
     typename System::template Residual<AD> Fa;
-    cache_feasibility_ = system_(ya, Fa);
+    Forces<AD> f;
+    cache_feasibility_ = system_(ya, Fa, &f);
     if (cache_feasibility_.ok()) {
       for (int i = 0; i < N; ++i) {
         residual_[i] = Fa[i].value();
         jacobian_.row(i) = Fa[i].derivatives().transpose();
       }
+      forces_ = {f.alpha1.value(), f.alpha2.value(),
+                 {f.Fz.Fz11.value(), f.Fz.Fz12.value(), f.Fz.Fz21.value(), f.Fz.Fz22.value()},
+                 f.Fy11.value(), f.Fy12.value(), f.Fy21.value(), f.Fy22.value(), f.Fx21.value(), f.Fx22.value()};
       if (!residual_.allFinite() || !jacobian_.allFinite()) cache_feasibility_ = {Feasibility::Code::non_finite, 0};
     }
     cache_y_ = y;
@@ -139,6 +143,9 @@ class Engine {
 
   const Res& residual() const { return residual_; }
   const Jac& jacobian() const { return jacobian_; }
+  /// The tyre forces at the cached point, so reporting it needs no second evaluation.
+  const Forces<double>& forces() const { return forces_; }
+  const Vec& cached_point() const { return cache_y_; }
 
   /// Unit tangent t at the cached point: [J; b^T] t = e_M, oriented so b . t > 0.
   /// False if the bordered matrix is singular.
@@ -227,6 +234,7 @@ class Engine {
   Feasibility cache_feasibility_;
   Res residual_ = Res::Zero();
   Jac jacobian_ = Jac::Zero();
+  Forces<double> forces_{};
   long evaluations_ = 0;
   char message_[256] = {0};
 };

@@ -43,7 +43,7 @@ bool write_all(int fd, std::string_view text) {
 
 void check_output_path(const std::string& path) {
   if (path == "-") return;
-  if (path.empty()) fail(path, "the file name is empty", 0);
+  if (path.empty()) throw OutputError("cannot write the output: the file name is empty");
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) fail(path, "it is a directory", 0);
   const std::string folder = folder_of(path);

@@ -112,7 +112,8 @@ SolveResult solve_from(detail::Engine<Diff>& engine, double ay, const Kinematics
     return result;
   }
   s.status = SolveStatus::converged;
-  result.state = detail::state_at(system, y);
+  engine.evaluate(y);  // cached: the corrector's last evaluation was at y
+  result.state = detail::state_at_cache(engine);
   return result;
 }
 

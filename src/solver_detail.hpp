@@ -27,4 +27,14 @@ SteadyState state_at(const System& system, const typename System::template Point
   return s;
 }
 
+/// The reported state at the engine's cached point (no re-evaluation).
+template <class Diff>
+SteadyState state_at_cache(const Engine<Diff>& engine) {
+  const auto& system = engine.system();
+  const Kinematics<double> k = system.unpack(engine.cached_point());
+  SteadyState s = make_steady_state(system.manoeuvre(), k, engine.forces());
+  s.stable = lateral_stability(system.model(), k).stable;
+  return s;
+}
+
 }  // namespace cornering::detail

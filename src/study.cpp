@@ -16,11 +16,9 @@ namespace cornering {
 namespace {
 
 double parse_number(const std::string& text, const std::string& whole, const char* what) {
-  const char* begin = text.c_str();
-  char* end = nullptr;
-  errno = 0;
-  const double x = std::strtod(begin, &end);
-  if (text.empty() || end != begin + text.size() || errno == ERANGE || !(x - x == 0.0)) {
+  double x = 0.0;
+  const auto parsed = std::from_chars(text.data(), text.data() + text.size(), x);
+  if (text.empty() || parsed.ec != std::errc() || parsed.ptr != text.data() + text.size() || !(x - x == 0.0)) {
     throw std::invalid_argument("--vary " + whole + ": " + what + " \"" + text + "\" is not a finite number");
   }
   return x;

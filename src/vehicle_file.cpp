@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -73,8 +74,9 @@ struct KeySpec {
   const char* key;
   Kind kind;
   const char* what;  // meaning and unit, for messages
-  Range range;
+  Range range;       // what physics allows (a mass is > 0)
   double* (*field)(Vehicle&);
+  Range scale = {};  // what a road vehicle plausibly has: keeps the numbers finite
 };
 
 #define CORNERING_FIELD(expr) [](Vehicle& v) -> double* { return &v.expr; }
@@ -86,53 +88,53 @@ struct KeySpec {
 // force that rises and saturates, and E <= 1 for a curve that does not fold.
 const KeySpec kSchema[] = {
     {"name", Kind::text, "vehicle name (a non-empty string)", any_finite, nullptr},
-    {"gravity", Kind::number, "gravitational acceleration g [m/s^2]", positive, CORNERING_FIELD(gravity)},
-    {"body.mass", Kind::number, "vehicle mass m [kg]", positive, CORNERING_FIELD(body.mass)},
+    {"gravity", Kind::number, "gravitational acceleration g [m/s^2]", positive, CORNERING_FIELD(gravity), Range{0.1, false, 100.0, false}},
+    {"body.mass", Kind::number, "vehicle mass m [kg]", positive, CORNERING_FIELD(body.mass), Range{1.0, false, 1e6, false}},
     {"body.yaw_inertia", Kind::number, "yaw moment of inertia J [kg m^2]", positive,
-     CORNERING_FIELD(body.yaw_inertia)},
+     CORNERING_FIELD(body.yaw_inertia), Range{1e-2, false, 1e9, false}},
     {"body.cg_to_front_axle", Kind::number, "distance a1 of G from the front axle [m]", positive,
-     CORNERING_FIELD(body.cg_to_front_axle)},
+     CORNERING_FIELD(body.cg_to_front_axle), Range{1e-2, false, 100.0, false}},
     {"body.cg_to_rear_axle", Kind::number, "distance a2 of G from the rear axle [m]", positive,
-     CORNERING_FIELD(body.cg_to_rear_axle)},
-    {"body.cg_height", Kind::number, "height h of G [m]", positive, CORNERING_FIELD(body.cg_height)},
-    {"body.drag_area", Kind::number, "drag area rho*S*Cx [kg/m]", non_negative, CORNERING_FIELD(body.drag_area)},
-    {"front_axle.track", Kind::number, "front track t1 [m]", positive, CORNERING_FIELD(front_axle.track)},
+     CORNERING_FIELD(body.cg_to_rear_axle), Range{1e-2, false, 100.0, false}},
+    {"body.cg_height", Kind::number, "height h of G [m]", positive, CORNERING_FIELD(body.cg_height), Range{1e-2, false, 100.0, false}},
+    {"body.drag_area", Kind::number, "drag area rho*S*Cx [kg/m]", non_negative, CORNERING_FIELD(body.drag_area), Range{-inf, true, 1e3, false}},
+    {"front_axle.track", Kind::number, "front track t1 [m]", positive, CORNERING_FIELD(front_axle.track), Range{1e-2, false, 100.0, false}},
     {"front_axle.roll_centre_height", Kind::number, "front roll-centre height d1 [m]", any_finite,
-     CORNERING_FIELD(front_axle.roll_centre_height)},
+     CORNERING_FIELD(front_axle.roll_centre_height), Range{-100.0, false, 100.0, false}},
     {"front_axle.roll_stiffness", Kind::number, "front roll stiffness k1 [N m/rad]", positive,
-     CORNERING_FIELD(front_axle.roll_stiffness)},
+     CORNERING_FIELD(front_axle.roll_stiffness), Range{1.0, false, 1e10, false}},
     {"front_axle.rolling_radius", Kind::number, "front rolling radius R1 [m]", positive,
-     CORNERING_FIELD(front_axle.rolling_radius)},
-    {"rear_axle.track", Kind::number, "rear track t2 [m]", positive, CORNERING_FIELD(rear_axle.track)},
+     CORNERING_FIELD(front_axle.rolling_radius), Range{1e-2, false, 100.0, false}},
+    {"rear_axle.track", Kind::number, "rear track t2 [m]", positive, CORNERING_FIELD(rear_axle.track), Range{1e-2, false, 100.0, false}},
     {"rear_axle.roll_centre_height", Kind::number, "rear roll-centre height d2 [m]", any_finite,
-     CORNERING_FIELD(rear_axle.roll_centre_height)},
+     CORNERING_FIELD(rear_axle.roll_centre_height), Range{-100.0, false, 100.0, false}},
     {"rear_axle.roll_stiffness", Kind::number, "rear roll stiffness k2 [N m/rad]", positive,
-     CORNERING_FIELD(rear_axle.roll_stiffness)},
+     CORNERING_FIELD(rear_axle.roll_stiffness), Range{1.0, false, 1e10, false}},
     {"rear_axle.rolling_radius", Kind::number, "rear rolling radius R2 [m]", positive,
-     CORNERING_FIELD(rear_axle.rolling_radius)},
+     CORNERING_FIELD(rear_axle.rolling_radius), Range{1e-2, false, 100.0, false}},
     {"drivetrain.driven_axle", Kind::text, "driven axle (\"rear\": the model is rear-wheel drive)", any_finite,
      nullptr},
     {"drivetrain.differential", Kind::text, "differential (\"locked\" or \"open\")", any_finite, nullptr},
-    {"front_tyre.q1", Kind::number, "front tyre friction slope q1 [1/N]", non_positive, CORNERING_FIELD(front_tyre.q1)},
-    {"front_tyre.q2", Kind::number, "front tyre friction at zero load q2 [-]", positive, CORNERING_FIELD(front_tyre.q2)},
+    {"front_tyre.q1", Kind::number, "front tyre friction slope q1 [1/N]", non_positive, CORNERING_FIELD(front_tyre.q1), Range{-1.0, false, inf, true}},
+    {"front_tyre.q2", Kind::number, "front tyre friction at zero load q2 [-]", positive, CORNERING_FIELD(front_tyre.q2), Range{1e-3, false, 100.0, false}},
     {"front_tyre.q3", Kind::number, "front tyre largest slip stiffness q3 [N/rad]", positive,
-     CORNERING_FIELD(front_tyre.q3)},
+     CORNERING_FIELD(front_tyre.q3), Range{1.0, false, 1e9, false}},
     {"front_tyre.q4", Kind::number, "front tyre load of largest slip stiffness q4 [N]", positive,
-     CORNERING_FIELD(front_tyre.q4)},
+     CORNERING_FIELD(front_tyre.q4), Range{1.0, false, 1e9, false}},
     {"front_tyre.C", Kind::number, "front tyre shape factor C [-]", Range{0.0, true, 2.0, true},
      CORNERING_FIELD(front_tyre.C)},
     {"front_tyre.E", Kind::number, "front tyre curvature factor E [-]", Range{-inf, true, 1.0, false},
-     CORNERING_FIELD(front_tyre.E)},
-    {"rear_tyre.q1", Kind::number, "rear tyre friction slope q1 [1/N]", non_positive, CORNERING_FIELD(rear_tyre.q1)},
-    {"rear_tyre.q2", Kind::number, "rear tyre friction at zero load q2 [-]", positive, CORNERING_FIELD(rear_tyre.q2)},
+     CORNERING_FIELD(front_tyre.E), Range{-1e3, false, inf, true}},
+    {"rear_tyre.q1", Kind::number, "rear tyre friction slope q1 [1/N]", non_positive, CORNERING_FIELD(rear_tyre.q1), Range{-1.0, false, inf, true}},
+    {"rear_tyre.q2", Kind::number, "rear tyre friction at zero load q2 [-]", positive, CORNERING_FIELD(rear_tyre.q2), Range{1e-3, false, 100.0, false}},
     {"rear_tyre.q3", Kind::number, "rear tyre largest slip stiffness q3 [N/rad]", positive,
-     CORNERING_FIELD(rear_tyre.q3)},
+     CORNERING_FIELD(rear_tyre.q3), Range{1.0, false, 1e9, false}},
     {"rear_tyre.q4", Kind::number, "rear tyre load of largest slip stiffness q4 [N]", positive,
-     CORNERING_FIELD(rear_tyre.q4)},
+     CORNERING_FIELD(rear_tyre.q4), Range{1.0, false, 1e9, false}},
     {"rear_tyre.C", Kind::number, "rear tyre shape factor C [-]", Range{0.0, true, 2.0, true},
      CORNERING_FIELD(rear_tyre.C)},
     {"rear_tyre.E", Kind::number, "rear tyre curvature factor E [-]", Range{-inf, true, 1.0, false},
-     CORNERING_FIELD(rear_tyre.E)},
+     CORNERING_FIELD(rear_tyre.E), Range{-1e3, false, inf, true}},
 };
 
 #undef CORNERING_FIELD
@@ -207,11 +209,16 @@ using LineMap = std::map<std::string, std::pair<int, int>>;
 [[noreturn]] void fail(const std::string& source, const std::string& key, const std::string& message,
                        const LineMap* lines = nullptr) {
   int line = 0, column = 0;
+  std::string text = message;
   if (lines) {
     auto it = lines->find(key);
     if (it != lines->end()) std::tie(line, column) = it->second;
   }
-  throw VehicleFileError(source, key, message, line, column);
+  if (line < 0) {  // the value came from an override, not from the file
+    text += " (the value given by --set)";
+    line = column = 0;
+  }
+  throw VehicleFileError(source, key, text, line, column);
 }
 
 /// Rejects every key or table the schema does not know.
@@ -220,7 +227,14 @@ void check_unknown_keys(const toml::table& root, const std::string& source) {
     const std::string key(k.str());
     const int line = static_cast<int>(node.source().begin.line);
     const int column = static_cast<int>(node.source().begin.column);
+    if (is_section(key) && !node.is_table()) {
+      throw VehicleFileError(source, key, "expected the table [" + key + "], got " + node_type_name(node), line,
+                             column);
+    }
     if (const toml::table* section = node.as_table()) {
+      if (const KeySpec* spec = find_spec(key)) {
+        throw VehicleFileError(source, key, "expected " + std::string(spec->what) + ", got a table", line, column);
+      }
       if (!is_section(key)) throw VehicleFileError(source, key, "unknown table [" + key + "]", line, column);
       for (const auto& [k2, node2] : *section) {
         const std::string dotted = key + "." + std::string(k2.str());
@@ -230,7 +244,7 @@ void check_unknown_keys(const toml::table& root, const std::string& source) {
                                  static_cast<int>(node2.source().begin.column));
         }
       }
-    } else if (!find_spec(key) || is_section(key)) {
+    } else if (!find_spec(key)) {
       throw VehicleFileError(source, key, unknown_key_message(key), line, column);
     }
   }
@@ -240,17 +254,28 @@ const toml::node* lookup(const toml::table& root, std::string_view dotted) {
   return root.at_path(dotted).node();
 }
 
+/// "expected WHAT RANGE", saying "a finite number" where the range alone
+/// would not rule the value out (inf is > 0) or has no bounds to state.
+std::string range_expectation(const KeySpec& s, double value) {
+  const std::string expected = s.range.text();
+  if (expected == "finite") return "expected " + std::string(s.what) + " as a finite number";
+  if (!std::isfinite(value)) return "expected " + std::string(s.what) + " as a finite number " + expected;
+  return "expected " + std::string(s.what) + " " + expected;
+}
+
 void check_range(const KeySpec& s, double value, const std::string& source, const LineMap* lines) {
-  if (!s.range.contains(value)) {
-    const std::string expected = s.range.text();
+  if (!s.range.contains(value)) fail(source, s.key, range_expectation(s, value) + ", got " + format_value(value), lines);
+  if (!s.scale.contains(value)) {
     fail(source, s.key,
-         "expected " + std::string(s.what) + (expected == "finite" ? " as a finite number" : " " + expected) +
-             ", got " + format_value(value),
+         "expected " + std::string(s.what) + " " + s.scale.text() + " (the plausible scale of a road vehicle), got " +
+             format_value(value),
          lines);
   }
 }
 
 /// Cross-checks between keys, after each is in range.
+void check_derived(const Vehicle& v, const std::string& source);
+
 void check_consistency(const Vehicle& v, const std::string& source, const LineMap* lines) {
   const double h = v.body.cg_height;
   if (!(v.front_axle.roll_centre_height < h)) {
@@ -292,6 +317,27 @@ void validate_impl(const Vehicle& v, const std::string& source, const LineMap* l
     if (s.field) check_range(s, *s.field(copy), source, lines);
   }
   check_consistency(v, source, lines);
+  check_derived(v, source);
+}
+
+/// A last safety net: every derived quantity must be finite, so no NaN can
+/// reach a result whatever the combination of in-range values.
+void check_derived(const Vehicle& v, const std::string& source) {
+  const DerivedQuantities q = derive(v);
+  const std::pair<const char*, double> values[] = {
+      {"l", q.l},   {"Fz0_1", q.Fz0_1}, {"Fz0_2", q.Fz0_2}, {"d", q.d},   {"k", q.k},   {"B1", q.B1},
+      {"B2", q.B2}, {"C1", q.C1},       {"C2", q.C2},       {"k1", q.k1}, {"k2", q.k2}, {"A", q.A},
+      {"Cc", q.Cc}, {"K0", q.K0},       {"G", q.G},         {"F", q.F}};
+  for (const auto& [name, value] : values) {
+    if (!std::isfinite(value)) {
+      throw VehicleFileError(source, "", std::string("the derived quantity ") + name + " = " + format_value(value) +
+                                             " is not finite: the values are out of any physical scale");
+    }
+  }
+  if (!(q.C1 > 0.0 && q.C2 > 0.0)) {
+    throw VehicleFileError(source, "", "the tyre slip stiffnesses at the static loads must be > 0 (C1 = " +
+                                           format_value(q.C1) + " N/rad, C2 = " + format_value(q.C2) + " N/rad)");
+  }
 }
 
 /// Parses an override value: a number for numeric keys, the text itself for
@@ -316,22 +362,22 @@ void apply_override(toml::table& root, const KeyOverride& o) {
     table->insert_or_assign(leaf, text);
     return;
   }
-  const char* begin = o.second.c_str();
-  char* end = nullptr;
-  errno = 0;
-  const double x = std::strtod(begin, &end);
-  if (o.second.empty() || end != begin + o.second.size() || errno == ERANGE) {
+  // Strict decimal: no leading spaces, no hexadecimal, nothing left over.
+  double x = 0.0;
+  const char* begin = o.second.data();
+  const char* end = begin + o.second.size();
+  const auto parsed = std::from_chars(begin, end, x);
+  if (o.second.empty() || parsed.ec != std::errc() || parsed.ptr != end) {
     throw VehicleFileError(source, o.first, "expected " + std::string(spec->what) + " as a number, got \"" +
                                                 o.second + "\"");
   }
   if (!spec->range.contains(x)) {
-    throw VehicleFileError(source, o.first,
-                           "expected " + std::string(spec->what) + " " + spec->range.text() + ", got " + o.second);
+    throw VehicleFileError(source, o.first, range_expectation(*spec, x) + ", got " + o.second);
   }
   table->insert_or_assign(leaf, x);
 }
 
-Vehicle from_table(const toml::table& root, const std::string& source) {
+Vehicle from_table(const toml::table& root, const std::string& source, const std::vector<KeyOverride>& overrides) {
   check_unknown_keys(root, source);
   LineMap lines;
   Vehicle v;
@@ -347,6 +393,9 @@ Vehicle from_table(const toml::table& root, const std::string& source) {
       fail(source, s.key, "missing key: " + std::string(s.what) + hint);
     }
     lines[s.key] = {static_cast<int>(node->source().begin.line), static_cast<int>(node->source().begin.column)};
+    for (const KeyOverride& o : overrides) {
+      if (o.first == s.key) lines[s.key] = {-1, -1};  // messages then say the value came from --set
+    }
     if (s.kind == Kind::text) {
       const auto* text = node->as_string();
       if (!text) fail(source, s.key, "expected " + std::string(s.what) + ", got " + node_type_name(*node), &lines);
@@ -396,7 +445,7 @@ Vehicle parse_vehicle(std::string_view text, const std::string& source, const st
                            static_cast<int>(e.source().begin.line), static_cast<int>(e.source().begin.column));
   }
   for (const KeyOverride& o : overrides) apply_override(root, o);
-  return from_table(root, source);
+  return from_table(root, source, overrides);
 }
 
 Vehicle read_vehicle_file(const std::string& path, const std::vector<KeyOverride>& overrides) {

@@ -49,11 +49,13 @@ T friction_coefficient(const TyreParameters& p, const T& Fz) {
   return p.q1 * Fz + p.q2;
 }
 
-/// Slip stiffness B C D = q3 sin(2 atan(Fz / q4)), eq. (14) [N/rad].
+/// Slip stiffness B C D = q3 sin(2 atan(Fz / q4)), eq. (14) [N/rad], computed
+/// as q3 2r / (1 + r^2) with r = Fz / q4: the same function
+/// (sin 2a = 2 tan a / (1 + tan^2 a)) without two transcendental calls.
 template <class T>
 T slip_stiffness(const TyreParameters& p, const T& Fz) {
-  const T phi = atan(T(Fz / p.q4));
-  return p.q3 * sin(T(2.0 * phi));
+  const T r = Fz / p.q4;
+  return (2.0 * p.q3) * r / (1.0 + r * r);
 }
 
 /// d(BCD)/dFz at load Fz0: the k of the linear tyre, eq. (15) [1/rad].
