@@ -11,6 +11,7 @@ namespace {
 struct SolveArgs {
   ModelArgs model;
   ManoeuvreArgs manoeuvre;
+  StudyArgs study;
   std::vector<double> ay;
   std::string output = "-";
 };
@@ -28,23 +29,39 @@ int run_solve(const SolveArgs& args) {
     }
   }
   const ModelOptions options = model_options(args.model);
-  const Model model(load_vehicle(args.model), options);
+  const Study study = make_study(args.model, args.study);
   check_output_path_or_fail(args.output);
 
-  CurveTracer tracer(model);
-  CsvWriter csv;
+  // One result list per variant, computed in parallel, written in order.
+  const std::size_t n = study.variants.size();
+  std::vector<std::vector<SolveResult>> results(n);
+  auto work = [&](std::size_t i, int) {
+    const Model model(study.vehicles[i], options);
+    CurveTracer tracer(model);
+    for (const Manoeuvre& man : mans) {
+      std::vector<SolveResult> r = tracer.solve_on_branch(man, args.ay);
+      results[i].insert(results[i].end(), r.begin(), r.end());
+    }
+  };
+  CsvWriter csv(study.keys);
   csv.solve_header();
   int failures = 0;
   int solved = 0;
-  for (const Manoeuvre& man : mans) {
-    const std::vector<SolveResult> results = tracer.solve_on_branch(man, args.ay);
-    for (const SolveResult& r : results) {
+  Progress progress(n, "solve");
+  auto done = [&](std::size_t i) {
+    progress.step();
+    std::vector<std::string> extra;
+    std::string variant;
+    for (std::size_t k = 0; k < study.keys.size(); ++k) {
+      extra.push_back(format_double(study.variants[i].values[k]));
+      variant += (k ? ", " : " (") + study.keys[k] + " = " + extra.back() + (k + 1 == study.keys.size() ? ")" : "");
+    }
+    const double l = derive(study.vehicles[i]).l;
+    for (const SolveResult& r : results[i]) {
       if (!r.summary.converged()) {
-        std::cerr << "cornering solve: " << r.summary.message << "\n";
+        std::cerr << "cornering solve: " << r.summary.message << variant << "\n";
         ++failures;
-        continue;
-      }
-      if (csv.solve_row(r.state, model.derived().l)) {
+      } else if (csv.solve_row(r.state, l, extra)) {
         ++solved;
       } else {
         std::cerr << "cornering solve: at ay = " << format_double(r.state.ay)
@@ -52,7 +69,9 @@ int run_solve(const SolveArgs& args) {
         ++failures;
       }
     }
-  }
+    results[i].clear();
+  };
+  parallel_for(n, args.study.jobs, work, done);
   // Rows that solved are kept; when none did there is nothing to write.
   if (solved > 0) write(args.output, csv.text());
   return failures == 0 ? kOk : kNoSteadyState;
@@ -69,6 +88,7 @@ Command add_solve(CLI::App& app) {
       ->delimiter(',')
       ->type_name("A[,A...]");
   add_model_options(*sub, args->model);
+  add_study_options(*sub, args->study);
   sub->add_option("-o,--output", args->output, "Output CSV file; - for standard output")
       ->default_str("-")
       ->type_name("FILE");
