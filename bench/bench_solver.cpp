@@ -49,7 +49,10 @@ const std::vector<Predicted>& predicted_points() {
     const Curve c = trace_curve(model(), kManoeuvre);
     Engine engine(model(), kManoeuvre, SolverOptions{});
     const System& sys = engine.system();
+    // The driver's predictor: y_k + ds t_k + ds^2/2 kappa_k, kappa_k = (t_k - t_{k-1}) / ds_{k-1}.
     Vec previous_tangent = Vec::Unit(N);
+    Vec kappa = Vec::Zero();
+    double previous_ds = 0.0;
     for (std::size_t k = 0; k + 1 < c.points.size(); ++k) {
       if (c.points[k + 1].kind == PointKind::fold || c.points[k].kind == PointKind::fold) continue;
       const Vec yk = sys.pack(kinematics_of(c.points[k].state));
@@ -58,9 +61,11 @@ const std::vector<Predicted>& predicted_points() {
       Vec t;
       if (!engine.tangent(previous_tangent, t)) continue;
       if (t.dot(yn - yk) < 0) t = -t;
+      if (previous_ds > 0.0) kappa = (t - previous_tangent) / previous_ds;
       previous_tangent = t;
       const double ds = t.dot(yn - yk);
-      out.push_back({yk + ds * t, t, t.dot(yk) + ds});
+      previous_ds = ds;
+      out.push_back({yk + ds * t + (0.5 * ds * ds) * kappa, t, t.dot(yk) + ds});
     }
     return out;
   }();

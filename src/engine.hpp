@@ -11,11 +11,11 @@
 #include "cornering/scalar.hpp"
 #include "cornering/solver.hpp"
 #include "cornering/system.hpp"
+#include "small_lu.hpp"
 
 #include <kinsol/kinsol.h>
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
-#include <sunlinsol/sunlinsol_dense.h>
 #include <sunmatrix/sunmatrix_dense.h>
 
 #include <Eigen/Dense>
@@ -52,7 +52,7 @@ class Engine {
     if (SUNContext_Create(nullptr, &ctx_) != 0) throw std::runtime_error("SUNDIALS: cannot create a context");
     y_ = N_VNew_Serial(M, ctx_);
     scale_ = N_VNew_Serial(M, ctx_);
-    matrix_ = SUNDenseMatrix(M, M, ctx_);
+    matrix_ = SUNDenseMatrix(1, 1, ctx_);  // a placeholder: see make_linear_solver()
     kin_ = KINCreate(ctx_);
     if (!y_ || !scale_ || !matrix_ || !kin_) {
       release();
@@ -60,7 +60,7 @@ class Engine {
     }
     N_VConst(1.0, y_);
     N_VConst(1.0, scale_);  // y and F are scaled already (system.hpp)
-    linear_solver_ = SUNLinSol_Dense(y_, matrix_, ctx_);
+    linear_solver_ = make_linear_solver();
     bool ok = linear_solver_ != nullptr;
     ok = ok && KINInit(kin_, &Engine::system_function, y_) == KIN_SUCCESS;
     ok = ok && KINSetUserData(kin_, this) == KIN_SUCCESS;
@@ -153,9 +153,8 @@ class Engine {
     Square A;
     A.template topRows<N>() = jacobian_;
     A.row(N) = b.transpose();
-    const Eigen::PartialPivLU<Square> lu(A);
-    const double det = lu.determinant();
-    if (!(std::abs(det) > 0.0) || !std::isfinite(det)) return false;
+    SmallLU<M> lu;
+    if (!lu.compute(A)) return false;
     t = lu.solve(Vec::Unit(N));
     const double n = t.norm();
     if (!(n > 0.0) || !std::isfinite(n)) return false;
@@ -166,8 +165,9 @@ class Engine {
   /// The sign of det(dF/dz) at the cached point: constant along a branch
   /// between folds.
   int jacobian_sign() const {
-    const Eigen::Matrix<double, N, N> Jz = jacobian_.template leftCols<N>();
-    const double det = Jz.partialPivLu().determinant();
+    SmallLU<N> lu;
+    lu.compute(jacobian_.template leftCols<N>());
+    const double det = lu.determinant();
     return det > 0.0 ? 1 : (det < 0.0 ? -1 : 0);
   }
 
@@ -185,14 +185,41 @@ class Engine {
     return f.allFinite() ? 0 : 1;
   }
 
-  static int jacobian_function(N_Vector yv, N_Vector, SUNMatrix J, void* user, N_Vector, N_Vector) {
+  // KINSOL's dense path (SUNDlsMat GETRF/GETRS on a SUNMatrix it zeroes first)
+  // cost more than our whole residual on this 5x5 system. So the Jacobian
+  // "function" only makes sure the cache holds the iterate, and a custom
+  // direct linear solver factors [J; border^T] from the cache with a
+  // fixed-size Eigen LU; the SUNMatrix is a placeholder KINSOL requires.
+  static int jacobian_function(N_Vector yv, N_Vector, SUNMatrix, void* user, N_Vector, N_Vector) {
     auto* self = static_cast<Engine*>(user);
     const Eigen::Map<const Vec> y(N_VGetArrayPointer(yv));
-    if (!self->evaluate(y).ok()) return 1;
-    Eigen::Map<Square> A(SUNDenseMatrix_Data(J));  // column-major, contiguous
-    A.template topRows<N>() = self->jacobian_;
-    A.row(N) = self->border_.transpose();
-    return 0;
+    return self->evaluate(y).ok() ? 0 : 1;
+  }
+
+  SUNLinearSolver make_linear_solver() {
+    SUNLinearSolver ls = SUNLinSolNewEmpty(ctx_);
+    if (!ls) return nullptr;
+    ls->content = this;
+    ls->ops->gettype = [](SUNLinearSolver) { return SUNLINEARSOLVER_DIRECT; };
+    ls->ops->getid = [](SUNLinearSolver) { return SUNLINEARSOLVER_CUSTOM; };
+    ls->ops->setup = [](SUNLinearSolver S, SUNMatrix) -> int {
+      auto* self = static_cast<Engine*>(S->content);
+      Square A;
+      A.template topRows<N>() = self->jacobian_;
+      A.row(N) = self->border_.transpose();
+      return self->lu_.compute(A) ? 0 : SUNLS_LUFACT_FAIL;
+    };
+    ls->ops->solve = [](SUNLinearSolver S, SUNMatrix, N_Vector x, N_Vector b, realtype) -> int {
+      auto* self = static_cast<Engine*>(S->content);
+      Eigen::Map<Vec>(N_VGetArrayPointer(x)) = self->lu_.solve(Eigen::Map<const Vec>(N_VGetArrayPointer(b)));
+      return 0;
+    };
+    ls->ops->free = [](SUNLinearSolver S) -> int {
+      S->content = nullptr;
+      SUNLinSolFreeEmpty(S);
+      return 0;
+    };
+    return ls;
   }
 
   static void error_handler(int, const char*, const char*, char* msg, void* user) {
@@ -235,6 +262,7 @@ class Engine {
   Res residual_ = Res::Zero();
   Jac jacobian_ = Jac::Zero();
   Forces<double> forces_{};
+  SmallLU<M> lu_;
   long evaluations_ = 0;
   char message_[256] = {0};
 };

@@ -64,10 +64,10 @@ inline double slip_stiffness_load_sensitivity(const TyreParameters& p, double Fz
   return 2.0 * (p.q3 / p.q4) * std::cos(2.0 * std::atan(r)) / (1.0 + r * r);
 }
 
-/// Magic Formula secant stiffness Ft(s, Fz) / s as a function of s^2 [N/rad],
-/// eqs. (12)-(14). Requires Fz > 0 and q1 Fz + q2 > 0 (the caller checks).
+namespace detail {
+
 template <class T>
-T magic_formula_secant_stiffness(const TyreParameters& p, const T& s2, const T& Fz) {
+T magic_formula_secant_stiffness_impl(const TyreParameters& p, const T& s2, const T& Fz) {
   const T D = friction_coefficient(p, Fz) * Fz;  // eq. (13)
   const T BCD = slip_stiffness(p, Fz);           // eq. (14)
   const T B = BCD / (p.C * D);
@@ -78,8 +78,33 @@ T magic_formula_secant_stiffness(const TyreParameters& p, const T& s2, const T& 
     return BCD * (1.0 - x2 * ((1.0 + p.E) / 3.0 + p.C * p.C / 6.0));
   }
   const T x = sqrt(x2);
-  const T y = x - p.E * (x - atan(x));                  // eq. (12), the argument
-  return BCD * sin(T(p.C * atan(y))) / (p.C * x);       // D sin(C atan y) / s
+  const T y = x - p.E * (x - atan(x));             // eq. (12), the argument
+  return BCD * sin(T(p.C * atan(y))) / (p.C * x);  // D sin(C atan y) / s
+}
+
+}  // namespace detail
+
+/// Magic Formula secant stiffness Ft(s, Fz) / s as a function of s^2 [N/rad],
+/// eqs. (12)-(14). Requires Fz > 0 and q1 Fz + q2 > 0 (the caller checks).
+template <class T>
+T magic_formula_secant_stiffness(const TyreParameters& p, const T& s2, const T& Fz) {
+  return detail::magic_formula_secant_stiffness_impl(p, s2, Fz);
+}
+
+/// The same with exact derivatives over K unknowns: the tyre depends on two
+/// inputs only, so it is differentiated in (s^2, Fz) with a 2-vector and the
+/// chain rule gives the K-vector, instead of carrying K derivatives through
+/// every operation of the formula.
+template <int K>
+Dual<K> magic_formula_secant_stiffness(const TyreParameters& p, const Dual<K>& s2, const Dual<K>& Fz) {
+  if constexpr (K <= 2) {
+    return detail::magic_formula_secant_stiffness_impl(p, s2, Fz);
+  } else {
+    const Dual<2> local = detail::magic_formula_secant_stiffness_impl(p, Dual<2>(s2.value(), 2, 0),
+                                                                      Dual<2>(Fz.value(), 2, 1));
+    const Eigen::Vector2d& d = local.derivatives();
+    return Dual<K>(local.value(), d[0] * s2.derivatives() + d[1] * Fz.derivatives());
+  }
 }
 
 /// Magic Formula tangential force Ft(s, Fz), eq. (12) [N] (s >= 0).

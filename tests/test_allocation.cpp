@@ -1,0 +1,79 @@
+// No heap allocation per curve point: the hot path reuses the solver memory.
+//
+// This file replaces the global operator new for the test binary with one that
+// counts (and otherwise behaves the same); only the windows opened by
+// AllocationCounter are counted.
+#include "support.hpp"
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+
+namespace {
+std::atomic<long> allocations{0};
+std::atomic<bool> counting{false};
+}  // namespace
+
+void* operator new(std::size_t n) {
+  if (counting.load(std::memory_order_relaxed)) allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t n) { return operator new(n); }
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+
+namespace {
+
+/// Heap allocations made while f runs.
+template <class F>
+long allocations_during(F&& f) {
+  allocations.store(0);
+  counting.store(true);
+  f();
+  counting.store(false);
+  return allocations.load();
+}
+
+}  // namespace
+
+using namespace cornering;
+
+TEST_CASE("Tracing a curve allocates nothing per point", "[performance][allocation]") {
+  // The same curve with a 4x finer step has 4x the points and must make the
+  // same (small) number of allocations: those of the curve, not of its points.
+  const Model model(reference_vehicle());
+  std::vector<long> counts;
+  std::vector<std::size_t> sizes;
+  for (double max_step : {0.02, 0.005}) {
+    ContinuationOptions o;
+    o.max_step = max_step;
+    o.initial_step = std::min(o.initial_step, max_step);
+    CurveTracer tracer(model, o);
+    Curve curve;
+    tracer.trace(Manoeuvre::constant_speed(20.0), curve);  // warm-up: the point storage grows once
+    const std::size_t points = curve.points.size();
+    counts.push_back(allocations_during([&] { tracer.trace(Manoeuvre::constant_speed(20.0), curve); }));
+    CHECK(curve.points.size() == points);
+    sizes.push_back(points);
+  }
+  INFO(sizes[0] << " and " << sizes[1] << " points: " << counts[0] << " and " << counts[1] << " allocations");
+  CHECK(sizes[1] > 3 * sizes[0]);
+  CHECK(counts[0] == counts[1]);
+  CHECK(counts[0] <= 4);  // the stop message
+}
+
+TEST_CASE("A warm solver allocates nothing per solve", "[performance][allocation]") {
+  const Model model(reference_vehicle());
+  SteadyStateSolver solver(model, Manoeuvre::constant_radius(40.0));
+  const SolveResult warm = solver.solve(3.0);
+  REQUIRE(warm.summary.converged());
+  SolveResult r;
+  const long n = allocations_during([&] {
+    for (double ay = 0.5; ay < 6.0; ay += 0.5) r = solver.solve(ay, warm.state);
+  });
+  CHECK(r.summary.converged());
+  CHECK(n == 0);
+}
