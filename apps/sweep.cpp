@@ -45,19 +45,37 @@ int run_sweep_curves(const ModelArgs& model_args, const std::vector<Manoeuvre>& 
   if (!plot.empty()) check_output_path_or_fail(plot);
 
   const std::size_t n = study.variants.size();
-  std::vector<std::vector<Curve>> curves(n);
-  std::vector<std::string> errors(n);
+  // Each variant is traced and formatted by a worker; the calling thread only
+  // appends the finished text in variant order, so the output is the same for
+  // any --jobs and the serial part stays small.
+  struct VariantResult {
+    std::string rows;
+    std::vector<std::string> summaries;
+    bool incomplete = false;
+    bool skipped = false;  // not started: interrupted before its turn
+  };
+  std::vector<VariantResult> results(n);
   Progress progress(n, "sweep");
-
-  std::vector<std::string> extra_columns = study.keys;
-  CsvWriter csv(extra_columns);
+  CsvWriter csv(study.keys);
   csv.curve_header();
-  int next_id = 0;
+  std::string text = csv.text();
   bool incomplete = false;
+  std::size_t skipped = 0;
   std::vector<std::string> failed_variants;
 
   auto work = [&](std::size_t i, int) {
-    if (interrupt_flag().load()) return;
+    VariantResult& result = results[i];
+    std::string variant;
+    std::vector<std::string> extra;
+    for (std::size_t k = 0; k < study.keys.size(); ++k) {
+      extra.push_back(format_double(study.variants[i].values[k]));
+      variant += ", " + study.keys[k] + " = " + extra.back();
+    }
+    if (interrupt_flag().load()) {
+      result.incomplete = true;
+      result.skipped = true;
+      return;
+    }
     const Model model(study.vehicles[i], options);
     ContinuationOptions o;
     o.cancel = &interrupt_flag();
@@ -66,53 +84,57 @@ int run_sweep_curves(const ModelArgs& model_args, const std::vector<Manoeuvre>& 
       o.ay_end = friction_limit_ay(model);  // linear tyres never fold
     }
     CurveTracer tracer(model, o);
-    curves[i].reserve(mans.size());
-    for (const Manoeuvre& m : mans) curves[i].push_back(tracer.trace(m));
+    CsvWriter rows(study.keys);
+    Curve c;
+    for (std::size_t m = 0; m < mans.size(); ++m) {
+      const int id = static_cast<int>(i * mans.size() + m);
+      tracer.trace(mans[m], c);
+      for (const CurvePoint& p : c.points) {
+        if (!rows.curve_row(id, p, model.derived().l, extra)) {
+          result.summaries.push_back("cornering sweep: curve " + std::to_string(id) +
+                                     ": a value is not finite at ay = " + format_double(p.state.ay) +
+                                     " m/s^2; the row is not written");
+          result.incomplete = true;
+        }
+      }
+      result.summaries.push_back(curve_summary(id, c, variant));
+      result.incomplete = result.incomplete || !c.complete();
+    }
+    result.rows = rows.text();
   };
   auto done = [&](std::size_t i) {
     progress.step();
-    std::string variant;
-    std::vector<std::string> extra;
-    for (std::size_t k = 0; k < study.keys.size(); ++k) {
-      variant += ", " + study.keys[k] + " = " + format_double(study.variants[i].values[k]);
-      extra.push_back(format_double(study.variants[i].values[k]));
+    VariantResult& result = results[i];
+    text += result.rows;
+    for (const std::string& line : result.summaries) {
+      if (!line.empty()) std::cerr << line << "\n";
     }
-    const double l = derive(study.vehicles[i]).l;
-    bool variant_failed = false;
-    for (const Curve& c : curves[i]) {
-      const int id = next_id++;
-      for (const CurvePoint& p : c.points) {
-        if (!csv.curve_row(id, p, l, extra)) {
-          std::cerr << "cornering sweep: curve " << id << ": a value is not finite at ay = "
-                    << format_double(p.state.ay) << " m/s^2; the row is not written\n";
-          incomplete = true;
-        }
-      }
-      std::cerr << curve_summary(id, c, variant) << "\n";
-      if (!c.complete()) {
-        incomplete = true;
-        variant_failed = true;
-      }
-    }
-    if (curves[i].size() < mans.size()) {
-      variant_failed = true;
+    skipped += result.skipped;
+    if (result.incomplete) {
       incomplete = true;
+      if (n > 1 && !result.skipped) {
+        std::string variant;
+        for (std::size_t k = 0; k < study.keys.size(); ++k) {
+          variant += (k ? ", " : "") + study.keys[k] + " = " + format_double(study.variants[i].values[k]);
+        }
+        failed_variants.push_back(variant);
+      }
     }
-    if (variant_failed && n > 1) failed_variants.push_back(variant.empty() ? "the vehicle" : variant.substr(2));
-    curves[i].clear();
-    curves[i].shrink_to_fit();
+    result = VariantResult{};
   };
   parallel_for(n, study_args.jobs, work, done);
 
-  write(output, csv.text());
-  if (!plot.empty()) plot_or_fail(csv.text(), plot, PlotOptions{});
+  write(output, text);
+  if (!plot.empty()) plot_or_fail(text, plot, PlotOptions{});
   if (!failed_variants.empty()) {
     std::cerr << "cornering sweep: " << failed_variants.size() << " of " << n << " variants did not complete:";
     for (const std::string& v : failed_variants) std::cerr << "\n  " << v;
     std::cerr << "\n";
   }
   if (interrupt_flag().load()) {
-    std::cerr << "cornering sweep: interrupted; every point solved so far was written\n";
+    std::cerr << "cornering sweep: interrupted; every point solved so far was written";
+    if (skipped > 0) std::cerr << " (" << skipped << " of " << n << " variants not started)";
+    std::cerr << "\n";
     return kInterrupted;
   }
   return incomplete ? kNoSteadyState : kOk;

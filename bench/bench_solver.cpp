@@ -176,8 +176,8 @@ void BM_Curve(benchmark::State& state) {
     benchmark::DoNotOptimize(curve.points.data());
   }
   state.counters["points/curve"] = static_cast<double>(points) / state.iterations();
-  state.counters["us/point"] = benchmark::Counter(static_cast<double>(points) * 1e-6,
-                                                  benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  // Points per second of CPU time; us per point = 1e6 / this.
+  state.counters["points_per_s"] = benchmark::Counter(static_cast<double>(points), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_Curve)->Unit(benchmark::kMillisecond);
 

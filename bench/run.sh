@@ -1,0 +1,53 @@
+#!/usr/bin/env bash
+# Reproduces the README's performance table: bench/run.sh [BUILD_DIR]
+# Needs a Release build (the default of this project) with benchmarks.
+set -euo pipefail
+build=${1:-build}
+cli=$build/apps/cornering
+bench=$build/bench/cornering_bench
+[ -x "$cli" ] && [ -x "$bench" ] || { echo "bench/run.sh: build first: cmake -S . -B $build && cmake --build $build -j2" >&2; exit 2; }
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+
+median() { sort -g | awk '{a[NR]=$1} END {print (NR % 2) ? a[(NR+1)/2] : (a[NR/2] + a[NR/2+1]) / 2}'; }
+ms_of() {  # wall milliseconds of one run of "$@"
+  local t0 t1
+  t0=$(date +%s%N); "$@" > /dev/null 2>&1; t1=$(date +%s%N)
+  echo "scale=3; ($t1 - $t0) / 1000000" | bc
+}
+
+echo "## Machine"
+echo "- $(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ //'), $(nproc) cores"
+echo "- $(${CXX:-g++} --version | head -1); $(uname -sr)"
+echo
+
+echo "## Per-point work (Google Benchmark, median of 5 repetitions, CPU time)"
+"$bench" --benchmark_repetitions=5 --benchmark_report_aggregates_only=true 2>/dev/null | grep '_median' > "$tmp/bench.txt"
+printf '| benchmark | CPU time | counters |\n|---|---|---|\n'
+awk '{name=$1; sub(/_median$/, "", name); counters=""; for (i = 7; i <= NF; ++i) counters = counters " " $i;
+      printf "| %s | %s %s |%s |\n", name, $4, $5, counters}' "$tmp/bench.txt"
+kinsol=$(awk '/BM_CorrectorKinsol_median/ {print $4}' "$tmp/bench.txt")
+floor=$(awk '/BM_CorrectorFixedSizeNewton_median/ {print $4}' "$tmp/bench.txt")
+echo
+rate=$(awk '/BM_Curve_median/ {for (i = 1; i <= NF; ++i) if ($i ~ /^points_per_s=/) {sub(/points_per_s=/, "", $i); print $i}}' "$tmp/bench.txt")
+case $rate in *k/s) per_s=$(echo "${rate%k/s} * 1000" | bc) ;; *M/s) per_s=$(echo "${rate%M/s} * 1000000" | bc) ;; *) per_s=${rate%/s} ;; esac
+echo "- corrector solve / fixed-size Newton floor (same run): $(echo "scale=2; $kinsol / $floor" | bc)x"
+echo "- one constant-speed curve through its fold: $(echo "scale=2; 1000000 / $per_s" | bc) us per converged point"
+echo
+
+echo "## Whole commands (wall time, median of 15 runs)"
+for i in $(seq 15); do ms_of "$cli" paper -o "$tmp/paper"; done | median > "$tmp/paper_ms"
+peak=$(/usr/bin/time -v "$cli" paper -o "$tmp/paper" 2>&1 >/dev/null | awk -F: '/Maximum resident/ {gsub(/ /,"",$2); print $2}')
+echo "- \`cornering paper -o DIR\` (figures 2-9, 20 curves): $(cat "$tmp/paper_ms") ms, peak memory $((peak / 1024)) MB"
+for i in $(seq 15); do ms_of "$cli" sweep --speed 10,20,30 -o "$tmp/s.csv"; done | median > "$tmp/sweep_ms"
+echo "- \`cornering sweep --speed 10,20,30\`: $(cat "$tmp/sweep_ms") ms"
+echo
+
+echo "## Parameter study: 200 variants x 3 curves (wall time, median of 3 runs)"
+study=(sweep --speed 10,20,30 --vary body.mass=1000:1500:200)
+for j in 1 2; do
+  for i in 1 2 3; do ms_of "$cli" "${study[@]}" --jobs $j -o "$tmp/study$j.csv"; done | median > "$tmp/study$j"
+done
+cmp -s "$tmp/study1.csv" "$tmp/study2.csv" && same=identical || same=DIFFERENT
+echo "- --jobs 1: $(cat "$tmp/study1") ms; --jobs 2: $(cat "$tmp/study2") ms;" \
+     "speed-up $(echo "scale=2; $(cat "$tmp/study1") / $(cat "$tmp/study2")" | bc)x; outputs $same"
