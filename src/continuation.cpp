@@ -190,8 +190,8 @@ class Driver {
     curve_->points.push_back(make_point(y, t, kind, fold));
   }
 
-  /// Why the state at y is outside the bounds, or ok.
-  StopReason bound_violated(const Vec& y, std::string& why) const {
+  /// The bound the state at y is outside of, if any (with a message in `why`).
+  std::optional<StopReason> bound_violated(const Vec& y, std::string& why) const {
     const Kinematics<double> k = engine_.system().unpack(y);
     const double u = std::sqrt(std::max(k.u2, 0.0));
     auto msg = [&](const char* what, double value, double bound, const char* unit) {
@@ -214,7 +214,7 @@ class Driver {
       msg("u", u, opt_.max_speed, "m/s");
       return StopReason::speed_bound;
     }
-    return StopReason::reached_ay_end;  // "none"
+    return std::nullopt;
   }
 
   /// The point between (ya, ta) and arclength sb where lambda = target.
@@ -498,9 +498,8 @@ class Driver {
       }
 
       std::string why;
-      const StopReason bound = bound_violated(y_new, why);
-      if (bound != StopReason::reached_ay_end) {
-        stop(bound, why);
+      if (const std::optional<StopReason> bound = bound_violated(y_new, why)) {
+        stop(*bound, why);
         break;
       }
       if (targets_ && targets_->size() == next_target_) {

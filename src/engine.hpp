@@ -162,15 +162,6 @@ class Engine {
     return true;
   }
 
-  /// The sign of det(dF/dz) at the cached point: constant along a branch
-  /// between folds.
-  int jacobian_sign() const {
-    SmallLU<N> lu;
-    lu.compute(jacobian_.template leftCols<N>());
-    const double det = lu.determinant();
-    return det > 0.0 ? 1 : (det < 0.0 ? -1 : 0);
-  }
-
   long evaluations() const { return evaluations_; }
   const char* last_message() const { return message_; }
 
