@@ -30,6 +30,7 @@ std::string_view to_string(StopReason r) {
   switch (r) {
     case StopReason::reached_ay_end: return "reached the end ay";
     case StopReason::returned_to_start: return "returned to the start ay past the fold";
+    case StopReason::turn_reversed: return "turn reversed";
     case StopReason::beta_bound: return "beta bound";
     case StopReason::delta_bound: return "steer-angle bound";
     case StopReason::xi_bound: return "xi bound";
@@ -49,6 +50,7 @@ bool Curve::complete() const {
   switch (stop) {
     case StopReason::reached_ay_end:
     case StopReason::returned_to_start:
+    case StopReason::turn_reversed:
     case StopReason::beta_bound:
     case StopReason::delta_bound:
     case StopReason::xi_bound:
@@ -262,17 +264,15 @@ class Driver {
     double sa = 0.0, s1 = sb, fa = ga, f1 = gb;
     int side = 0;
     double previous_lambda = ya[N];
-    bool ok = false;
     for (int it = 0; it < 100; ++it) {
       double s = f1 != fa ? (sa * f1 - s1 * fa) / (f1 - fa) : 0.5 * (sa + s1);
       if (!(s > std::min(sa, s1) && s < std::max(sa, s1))) s = 0.5 * (sa + s1);
-      if (!point_at(ya, ta, s, y) || !engine_.tangent(ta, t)) return ok;
-      ok = true;
+      if (!point_at(ya, ta, s, y) || !engine_.tangent(ta, t)) return false;
       const double f = t[N];
       const double lambda = y[N];
       const bool settled = std::abs(lambda - previous_lambda) <= opt_.fold_tolerance * std::abs(lambda) &&
                            std::abs(f) < 1e-7;
-      if (std::abs(f) < 1e-15 || settled || std::abs(s1 - sa) < 1e-15) break;
+      if (std::abs(f) < 1e-15 || settled || std::abs(s1 - sa) < 1e-15) return true;
       previous_lambda = lambda;
       if (f * f1 > 0.0) {
         s1 = s;
@@ -286,7 +286,7 @@ class Driver {
         side = 1;
       }
     }
-    return ok;
+    return false;
   }
 
   /// Intercepts every pending target in (lambda_a, lambda_b] along dir.
@@ -325,6 +325,18 @@ class Driver {
       answer.summary.status = SolveStatus::not_converged;
       answer.summary.message = "no steady state at ay = " + format_number(tg.lambda * g()) + " m/s^2: " + why;
     }
+  }
+
+  /// A physical reason for a missing steady state, when there is an obvious
+  /// one: the drag needs more traction than the rear tyres can give at all.
+  std::string drag_hint(const Kinematics<double>& k) const {
+    const Vehicle& v = engine_.system().model().vehicle();
+    const DerivedQuantities& q = engine_.system().model().derived();
+    const double drag = v.body.drag_area * std::max(k.u2, 0.0) / 2.0;
+    const double traction = 2.0 * friction_coefficient(v.rear_tyre, q.Fz0_2) * q.Fz0_2;
+    if (drag < traction) return "";
+    return "; the drag at u = " + format_number(std::sqrt(std::max(k.u2, 0.0))) + " m/s (" + format_number(drag) +
+           " N) needs more traction than the rear tyres can give (" + format_number(traction) + " N)";
   }
 
   void run_impl() {
@@ -366,7 +378,8 @@ class Driver {
     const double lambda0 = ay0 / g();
     Vec y = sys.pack(linear_estimate(sys.model(), man, ay0));
     if (!solve_at(y, lambda0, opt_.solver.max_iterations)) {
-      stop(StopReason::start_failed, detail::failure_message(last_, ay0, opt_.solver.residual_tolerance));
+      stop(StopReason::start_failed,
+           detail::failure_message(last_, ay0, opt_.solver.residual_tolerance) + drag_hint(sys.unpack(y)));
       fail_pending_targets(curve_->stop_message);
       return;
     }
@@ -412,6 +425,17 @@ class Driver {
         const double correction = (y_new - y_pred).norm();
         accepted = turn_cos >= cos_max_turn && correction <= ds;
       }
+      const bool fold = accepted && t_new[N] * t[N] < 0.0;
+      if (accepted && !fold) {
+        // Both tangents say ay rises (or falls) but it moved the other way:
+        // the step holds an even number of folds. A shorter one separates them.
+        accepted = (y_new[N] - y[N]) * t[N] >= -1e-13;
+      }
+      if (fold) {
+        // A fold the search cannot place is not reported: retry shorter.
+        accepted = locate_fold(y, t, t[N], ds, t_new[N], y_fold, t_fold) &&
+                   (y_fold[N] - y[N]) * t[N] >= -1e-13 && (y_fold[N] - y_new[N]) * t[N] >= -1e-13;
+      }
       if (!accepted) {
         ++curve_->rejected_steps;
         ds *= 0.5;
@@ -436,12 +460,7 @@ class Driver {
       const Vec* from = &y;  // the start of the part of the step not yet emitted
       const Vec* from_t = &t;
       double from_s = 0.0;
-      const bool fold = t_new[N] * t[N] < 0.0;
       if (fold) {
-        if (!locate_fold(y, t, t[N], ds, t_new[N], y_fold, t_fold)) {
-          y_fold = y_new;  // keep going; the fold stays unlabelled only if the search broke down
-          t_fold = t_new;
-        }
         const bool ascending = t[N] * dir > 0.0;
         if (ascending) intercept_targets(y, t, y_fold, (y_fold - y).norm(), dir);
         if (ay_end && ascending && (y_fold[N] - lambda_end) * dir >= 0.0) {
@@ -497,6 +516,13 @@ class Driver {
         break;
       }
 
+      // At constant steer or radius ay keeps the sign of the turn (u^2 = ay / rho):
+      // a curve that would carry it through zero ends here.
+      if (turn != 0 && y_new[N] * turn < 0.0) {
+        stop(StopReason::turn_reversed, "ay would change sign (the turn would reverse) after ay = " +
+                                            format_number(y[N] * g()) + " m/s^2");
+        break;
+      }
       std::string why;
       if (const std::optional<StopReason> bound = bound_violated(y_new, why)) {
         stop(*bound, why);

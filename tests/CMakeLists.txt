@@ -5,7 +5,7 @@ include(Catch)
 file(GLOB test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 add_executable(cornering_tests main.cpp ${test_sources})
 target_link_libraries(cornering_tests PRIVATE cornering::cornering Catch2::Catch2)
-target_compile_options(cornering_tests PRIVATE -Wall -Wextra -Wno-missing-field-initializers)
+target_compile_options(cornering_tests PRIVATE -Wall -Wextra)
 target_compile_definitions(cornering_tests PRIVATE
   CORNERING_CLI="$<TARGET_FILE:cornering_cli>"
   CORNERING_DATA_DIR="${PROJECT_SOURCE_DIR}/data"

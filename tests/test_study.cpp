@@ -76,7 +76,7 @@ TEST_CASE("parallel_for reports in order and rethrows", "[study]") {
                     "boom");
 }
 
-TEST_CASE("--jobs 1 and --jobs 2 give byte-identical output for a 20-variant study", "[study][cli]") {
+TEST_CASE("A 20-variant study gives byte-identical output with --jobs 1 and --jobs 2", "[study][cli]") {
   test::TempDir dir;
   for (const char* command : {"sweep", "solve"}) {
     const bool solve = std::string(command) == "solve";

@@ -21,6 +21,8 @@
 
 namespace cornering {
 
+/// How a curve is followed and when it ends. Steps are arclengths in the
+/// scaled coordinates y = (z, ay / g) of system.hpp (angles in rad).
 struct ContinuationOptions {
   double ay_start = 0.0;         ///< first point [m/s^2]; 0 is regular for every manoeuvre
   /// Stop on reaching it [m/s^2]; unset: follow through the fold. At constant
@@ -46,6 +48,7 @@ struct ContinuationOptions {
   std::string invalid_reason() const;
 };
 
+/// The label of a point of a curve.
 enum class PointKind { regular, start, fold, end };
 std::string_view to_string(PointKind k);  ///< "regular", "start", "fold", "end"
 
@@ -56,6 +59,7 @@ struct CurveRates {
   double per_ay(double dq_ds) const { return dq_ds / ay; }
 };
 
+/// One solved point of a curve: the state, its label, and the curve's tangent there.
 struct CurvePoint {
   SteadyState state;
   PointKind kind = PointKind::regular;
@@ -67,9 +71,11 @@ struct CurvePoint {
   double residual_norm = 0;  ///< scaled max-norm at the point
 };
 
+/// Why a curve ended; complete() tells normal ends from cut-short ones.
 enum class StopReason {
   reached_ay_end,      ///< the requested end ay was reached
   returned_to_start,   ///< past the fold, ay came back to ay_start
+  turn_reversed,       ///< at constant steer or radius, ay would change sign
   beta_bound,          ///< |beta| reached its bound
   delta_bound,         ///< |delta| reached its bound
   xi_bound,            ///< |xi| reached its bound

@@ -13,6 +13,7 @@
 
 namespace cornering {
 
+/// Which quantity a manoeuvre holds.
 enum class ManoeuvreKind {
   constant_speed,   ///< u held; rho = ay / u^2
   constant_steer,   ///< delta held; u^2 = ay / rho

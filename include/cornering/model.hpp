@@ -11,6 +11,11 @@ namespace cornering {
 
 /// Modelling choices; defaults give the paper's full nonlinear model.
 struct ModelOptions {
+  /// ModelOptions{} is the full model; ModelOptions{TyreModel::linear} another tyre.
+  ModelOptions(TyreModel tyre_model = TyreModel::magic_formula,
+               std::optional<Differential> differential_override = std::nullopt, bool coupling = true)
+      : tyre(tyre_model), differential(differential_override), mz2_load_coupling(coupling) {}
+
   TyreModel tyre = TyreModel::magic_formula;
   /// Overrides the vehicle's differential when set.
   std::optional<Differential> differential;

@@ -7,6 +7,7 @@
 
 namespace cornering {
 
+/// A picture that could not be drawn; kind() says whose fault it is.
 class PlotError : public std::runtime_error {
  public:
   enum class Kind {
@@ -22,6 +23,7 @@ class PlotError : public std::runtime_error {
   Kind kind_;
 };
 
+/// What to draw and how big.
 struct PlotOptions {
   /// The ordinate: delta_minus_l_rho (the handling diagram, default), Mz2, xi,
   /// understeer_gradient, beta, or any numeric column of the CSV. Angles are

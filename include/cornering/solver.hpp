@@ -28,6 +28,7 @@ struct SolverOptions {
   std::string invalid_reason() const;
 };
 
+/// The outcome of one solve.
 enum class SolveStatus {
   converged,        ///< the scaled residual is below tolerance
   not_converged,    ///< Newton did not reach the tolerance
@@ -48,6 +49,7 @@ struct SolveSummary {
   bool converged() const { return status == SolveStatus::converged; }
 };
 
+/// A steady state and how it was (or was not) found.
 struct SolveResult {
   SteadyState state;  ///< meaningful only when summary.converged()
   SolveSummary summary;

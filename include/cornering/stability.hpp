@@ -21,6 +21,7 @@
 
 namespace cornering {
 
+/// The verdict on one steady state, with the two numbers it rests on.
 struct StabilityVerdict {
   bool stable = false;
   double trace = 0.0;        ///< of diag(1/m, 1/J) J_red [1/s per m/s]: < 0 needed
@@ -93,9 +94,8 @@ StabilityVerdict lateral_stability(const Model& model, const Kinematics<double>&
 }  // namespace detail
 
 /// Stability of the steady state `k` of `model` (see the file comment).
-inline StabilityVerdict lateral_stability(const Model& model, const Kinematics<double>& k) {
-  return model.differential() == Differential::locked ? detail::lateral_stability<LockedDifferential>(model, k)
-                                                      : detail::lateral_stability<OpenDifferential>(model, k);
-}
+/// Compiled in the library (src/stability.cpp): the AD instantiations are
+/// heavy, and a program that only includes this header should not pay for them.
+StabilityVerdict lateral_stability(const Model& model, const Kinematics<double>& k);
 
 }  // namespace cornering

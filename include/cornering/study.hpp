@@ -27,9 +27,10 @@ VaryRange parse_vary(const std::string& text);
 /// range varying fastest. Each variant is its list of overrides and the
 /// numeric values of the varied keys (for the CSV columns).
 struct Variant {
-  std::vector<KeyOverride> overrides;
-  std::vector<double> values;
+  std::vector<KeyOverride> overrides;  ///< one --set per varied key
+  std::vector<double> values;          ///< the varied keys' values, in range order (SI)
 };
+/// Every combination of the ranges' values; one variant without overrides for no range.
 std::vector<Variant> study_variants(const std::vector<VaryRange>& ranges);
 
 /// Calls work(i, worker) for i in [0, n) on `jobs` threads (0: all cores);

@@ -19,6 +19,8 @@
 
 namespace cornering {
 
+/// The scaled system F(y) = 0 of one manoeuvre with the differential Diff
+/// (LockedDifferential or OpenDifferential); T may be double or an AD scalar.
 template <class Diff>
 class SteadyStateSystem {
  public:
