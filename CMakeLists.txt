@@ -14,6 +14,23 @@ endif()
 option(CORNERING_BUILD_TESTS "Build the Catch2 test suite" ON)
 option(CORNERING_BUILD_BENCHMARKS "Build the Google Benchmark programs in bench/" ON)
 option(CORNERING_BUILD_EXAMPLES "Build the programs in examples/ with the project" ON)
+option(CORNERING_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+# The libFuzzer targets in fuzz/ need clang: CXX=clang++ cmake -DCORNERING_BUILD_FUZZERS=ON ...
+# They instrument the whole build for coverage and imply CORNERING_SANITIZE.
+option(CORNERING_BUILD_FUZZERS "Build the libFuzzer targets in fuzz/ (clang only: CXX=clang++)" OFF)
+
+if(CORNERING_SANITIZE OR CORNERING_BUILD_FUZZERS)
+  # Every report is fatal (-fno-sanitize-recover), and libstdc++ checks its own bounds.
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
+                      -D_GLIBCXX_ASSERTIONS)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(CORNERING_BUILD_FUZZERS)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "CORNERING_BUILD_FUZZERS needs clang (libFuzzer): configure with CXX=clang++")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
 
 include(GNUInstallDirs)
 
@@ -25,6 +42,9 @@ find_package(Threads REQUIRED)
 
 add_subdirectory(src)
 add_subdirectory(apps)
+if(CORNERING_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
+endif()
 
 if(CORNERING_BUILD_TESTS)
   enable_testing()
@@ -36,3 +56,5 @@ endif()
 if(CORNERING_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()
+
+include(cmake/CorneringInstall.cmake)

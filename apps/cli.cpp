@@ -193,9 +193,25 @@ Study make_study(const ModelArgs& model, const StudyArgs& args) {
     }
     s.keys.push_back(ranges.back().key);
   }
+  // Every variant is held in memory and solved: refuse a product of counts no
+  // one means (two --vary of 100000 values would ask for 1e10 variants).
+  constexpr double kMaxVariants = 1e6;
+  double count = 1.0;
+  std::string product;
+  for (const VaryRange& r : ranges) {
+    count *= r.count;
+    product += (product.empty() ? "" : " x ") + std::to_string(r.count);
+  }
+  if (count > kMaxVariants) {
+    throw Failure(kUsageError, "--vary: the study would have " + product + " = " + format_double(count) +
+                                   " variants; at most 1000000 are allowed");
+  }
   s.variants = study_variants(ranges);
   s.vehicles.reserve(s.variants.size());
-  for (const Variant& variant : s.variants) s.vehicles.push_back(load_vehicle(model, variant.overrides));
+  for (const Variant& variant : s.variants) {
+    if (interrupt_flag().load()) throw Failure(kInterrupted, "interrupted while reading the variants; nothing was solved");
+    s.vehicles.push_back(load_vehicle(model, variant.overrides));
+  }
   return s;
 }
 

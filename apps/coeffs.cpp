@@ -1,6 +1,8 @@
 // `cornering coeffs`: the derived quantities of the linear theory (MODEL.md section 6).
 #include "commands.hpp"
 
+#include "cornering/json.hpp"
+
 #include <cstdio>
 #include <memory>
 
@@ -11,6 +13,7 @@ namespace {
 struct CoeffsArgs {
   ModelArgs model;
   std::string output = "-";
+  std::string format = "text";
 };
 
 struct Row {
@@ -41,10 +44,23 @@ int run_coeffs(const CoeffsArgs& args) {
       {"Cc", q.Cc, "kg m/rad", "k2 B2 m t2 (the paper's C), eq. (25)"},
   };
   std::string text;
-  char line[256];
-  for (const Row& r : rows) {
-    std::snprintf(line, sizeof line, "%-3s %13.6g  %-10s %s\n", r.name, r.value, r.unit, r.meaning);
-    text += line;
+  if (args.format == "json") {  // {"K0": ..., "G": ..., ...}: exact values, SI units as in the table
+    JsonWriter json(1);
+    json.begin_object();
+    for (const Row& r : rows) json.key(r.name).number(r.value);
+    json.end_object();
+    text = json.text();
+  } else if (args.format == "csv") {  // one header line of names, one line of exact values
+    for (const Row& r : rows) text += std::string(&r == rows ? "" : ",") + r.name;
+    text += '\n';
+    for (const Row& r : rows) text += (&r == rows ? "" : ",") + format_double(r.value);
+    text += '\n';
+  } else {
+    char line[256];
+    for (const Row& r : rows) {
+      std::snprintf(line, sizeof line, "%-3s %13.6g  %-10s %s\n", r.name, r.value, r.unit, r.meaning);
+      text += line;
+    }
   }
   write(args.output, text);
   return kOk;
@@ -59,6 +75,12 @@ Command add_coeffs(CLI::App& app) {
       ->type_name("FILE");
   sub->add_option("--set", args->model.set, "Override a vehicle-file key (repeatable)")->type_name("KEY=VALUE");
   sub->add_option("-o,--output", args->output, "Output file; - for standard output")->default_str("-")->type_name("FILE");
+  sub->add_option("--format", args->format,
+                  "text: a table with units and meanings; csv: a header of names and one row of values; json: "
+                  "one object, {\"K0\": ..., ...} (SI units as in the table)")
+      ->check(CLI::IsMember({"text", "csv", "json"}))
+      ->default_str("text")
+      ->type_name("FORMAT");
   return [args]() -> int { return run_coeffs(*args); };
 }
 

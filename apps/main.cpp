@@ -1,28 +1,18 @@
 // `cornering`: the command-line tool, a thin layer over the library.
-#include "commands.hpp"
+#include "app.hpp"
 
 #include <iostream>
 #include <map>
 
 int main(int argc, char** argv) {
   using namespace cornering::cli;
-  CLI::App app{"cornering " + std::string(cornering::version()) +
-               ": steady-state cornering of vehicles with a locked or open differential\n"
-               "(Frendo, Greco & Guiggiani, Vehicle System Dynamics 44(6), 2006). SI units in and out,\n"
-               "except where an option's name says otherwise (--steer-deg)."};
-  app.set_version_flag("--version", std::string("cornering ") + cornering::version());
-  app.require_subcommand(0, 1);
-  std::map<std::string, Command> commands;
-  commands["solve"] = add_solve(app);
-  commands["coeffs"] = add_coeffs(app);
-  commands["sweep"] = add_sweep(app);
-  commands["paper"] = add_paper(app);
-  commands["plot"] = add_plot(app);
+  CLI::App app;
+  const std::map<std::string, Command> commands = build_app(app);
 
   // Name a mistyped command: CLI11 alone would only say one is required.
   if (argc > 1 && argv[1][0] != '-' && !commands.count(argv[1])) {
-    std::cerr << "cornering: unknown command \"" << argv[1]
-              << "\"; the commands are solve, sweep, paper, plot, coeffs. Run with --help for usage.\n";
+    std::cerr << "cornering: unknown command \"" << argv[1] << "\"; the commands are " << command_list()
+              << ". Run with --help for usage.\n";
     return kUsageError;
   }
   try {
@@ -39,8 +29,7 @@ int main(int argc, char** argv) {
   }
 
   if (app.get_subcommands().empty()) {
-    std::cerr << "cornering: missing command; the commands are solve, sweep, paper, plot, coeffs. "
-                 "Run with --help for usage.\n";
+    std::cerr << "cornering: missing command; the commands are " << command_list() << ". Run with --help for usage.\n";
     return kUsageError;
   }
   try {

@@ -1,6 +1,9 @@
 // `cornering solve`: steady states at the requested lateral accelerations.
 #include "commands.hpp"
 
+#include "cornering/json.hpp"
+
+#include <atomic>
 #include <iostream>
 #include <memory>
 
@@ -14,6 +17,15 @@ struct SolveArgs {
   StudyArgs study;
   std::vector<double> ay;
   std::string output = "-";
+  std::string format = "csv";
+};
+
+/// A request that gave no row: a "failures" entry of --format json.
+struct FailedRequest {
+  Manoeuvre manoeuvre;
+  double ay;
+  std::string message;
+  std::vector<std::pair<std::string, double>> variant;  // the varied keys and their values
 };
 
 int run_solve(const SolveArgs& args) {
@@ -35,45 +47,92 @@ int run_solve(const SolveArgs& args) {
   // One result list per variant, computed in parallel, written in order.
   const std::size_t n = study.variants.size();
   std::vector<std::vector<SolveResult>> results(n);
+  std::atomic<std::size_t> skipped{0};
   auto work = [&](std::size_t i, int) {
+    if (interrupt_flag().load()) {  // SIGINT/SIGTERM: keep what is solved, start nothing new
+      ++skipped;
+      return;
+    }
     const Model model(study.vehicles[i], options);
-    CurveTracer tracer(model);
+    ContinuationOptions o;
+    o.cancel = &interrupt_flag();
+    CurveTracer tracer(model, o);
     for (const Manoeuvre& man : mans) {
       std::vector<SolveResult> r = tracer.solve_on_branch(man, args.ay);
       results[i].insert(results[i].end(), r.begin(), r.end());
     }
   };
+  // --format json: {"rows": [one object per solved steady state, the CSV's
+  // columns as members, then the varied keys], "failures": [{"manoeuvre",
+  // "held", "ay", "message", the varied keys}]}.
+  const bool json_format = args.format == "json";
   CsvWriter csv(study.keys);
-  csv.solve_header();
+  JsonWriter json(2);
+  std::vector<FailedRequest> failed;
+  if (json_format) {
+    json.begin_object().key("rows").begin_array();
+  } else {
+    csv.solve_header();
+  }
   int failures = 0;
   int solved = 0;
   Progress progress(n, "solve");
   auto done = [&](std::size_t i) {
     progress.step();
     std::vector<std::string> extra;
+    std::vector<std::pair<std::string, double>> extra_values;
     std::string variant;
     for (std::size_t k = 0; k < study.keys.size(); ++k) {
       extra.push_back(format_double(study.variants[i].values[k]));
+      extra_values.emplace_back(study.keys[k], study.variants[i].values[k]);
       variant += (k ? ", " : " (") + study.keys[k] + " = " + extra.back() + (k + 1 == study.keys.size() ? ")" : "");
     }
     const double l = derive(study.vehicles[i]).l;
-    for (const SolveResult& r : results[i]) {
+    // results[i] holds every manoeuvre's answers, each in the order of --ay.
+    for (std::size_t j = 0; j < results[i].size(); ++j) {
+      const SolveResult& r = results[i][j];
+      const Manoeuvre& man = mans[j / args.ay.size()];
+      const double ay = args.ay[j % args.ay.size()];
       if (!r.summary.converged()) {
         std::cerr << "cornering solve: " << r.summary.message << variant << "\n";
+        failed.push_back({man, ay, r.summary.message, extra_values});
         ++failures;
-      } else if (csv.solve_row(r.state, l, extra)) {
+      } else if (json_format ? write_steady_state(json, r.state, l, extra_values) : csv.solve_row(r.state, l, extra)) {
         ++solved;
       } else {
-        std::cerr << "cornering solve: at ay = " << format_double(r.state.ay)
-                  << " m/s^2 a reported value is not finite; the row is not written\n";
+        const std::string message = "at ay = " + format_double(r.state.ay) +
+                                    " m/s^2 a reported value is not finite; the row is not written";
+        std::cerr << "cornering solve: " << message << "\n";
+        failed.push_back({man, ay, message, extra_values});
         ++failures;
       }
     }
     results[i].clear();
   };
   parallel_for(n, args.study.jobs, work, done);
-  // Rows that solved are kept; when none did there is nothing to write.
-  if (solved > 0) write(args.output, csv.text());
+  if (json_format) {
+    // The document is written whole, even with no row: its failures say why.
+    json.end_array().key("failures").begin_array();
+    for (const FailedRequest& f : failed) {
+      json.begin_object();
+      json.key("manoeuvre").string(to_string(f.manoeuvre.kind));
+      json.key("held").number(f.manoeuvre.held);
+      json.key("ay").number(f.ay);
+      json.key("message").string(f.message);
+      for (const auto& [key, value] : f.variant) json.key(key).number(value);
+      json.end_object();
+    }
+    json.end_array().end_object();
+    write(args.output, json.text());
+  } else if (solved > 0) {  // rows that solved are kept; when none did there is nothing to write
+    write(args.output, csv.text());
+  }
+  if (interrupt_flag().load()) {
+    std::cerr << "cornering solve: interrupted; every steady state solved so far was written";
+    if (skipped > 0) std::cerr << " (" << skipped.load() << " of " << n << " variants not started)";
+    std::cerr << "\n";
+    return kInterrupted;
+  }
   return failures == 0 ? kOk : kNoSteadyState;
 }
 
@@ -89,9 +148,15 @@ Command add_solve(CLI::App& app) {
       ->type_name("A[,A...]");
   add_model_options(*sub, args->model);
   add_study_options(*sub, args->study);
-  sub->add_option("-o,--output", args->output, "Output CSV file; - for standard output")
+  sub->add_option("-o,--output", args->output, "Output file; - for standard output")
       ->default_str("-")
       ->type_name("FILE");
+  sub->add_option("--format", args->format,
+                  "csv: one row per steady state; json: {\"rows\": [{the CSV columns}...], \"failures\": "
+                  "[{manoeuvre, held, ay, message}...]}")
+      ->check(CLI::IsMember({"csv", "json"}))
+      ->default_str("csv")
+      ->type_name("FORMAT");
   return [sub, args]() -> int {
     (void)sub;
     return run_solve(*args);

@@ -15,10 +15,12 @@ configure_file(${PROJECT_SOURCE_DIR}/cmake/version.hpp.in
 add_library(cornering
   continuation.cpp
   csv.cpp
+  json.cpp
   output.cpp
   plot.cpp
   study.cpp
   solver.cpp
+  stability.cpp
   vehicle_file.cpp
   ${reference_cpp})
 add_library(cornering::cornering ALIAS cornering)
@@ -35,3 +37,13 @@ target_link_libraries(cornering
           tomlplusplus::tomlplusplus Threads::Threads)
 target_compile_options(cornering PRIVATE -Wall -Wextra -Wpedantic)
 set_target_properties(cornering PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+# Installed: the library with its export set (the package, in the top-level
+# CMakeLists.txt), the public headers and the generated version.hpp.
+install(TARGETS cornering EXPORT corneringTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/include/cornering ${PROJECT_BINARY_DIR}/include/cornering
+  DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
+  FILES_MATCHING PATTERN "*.hpp")

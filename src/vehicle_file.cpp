@@ -19,12 +19,42 @@
 
 namespace cornering {
 
+namespace {
+
+/// The message as one printable line: control characters from the input (a
+/// newline or an escape sequence in a value, echoed by toml++ or by us) are
+/// written as \n, \t, \r or \xHH.
+std::string one_line(const std::string& text) {
+  std::string out;
+  out.reserve(text.size());
+  for (const char c : text) {
+    const auto u = static_cast<unsigned char>(c);
+    if (u >= 0x20 && u != 0x7F) {
+      out += c;
+    } else if (c == '\n') {
+      out += "\\n";
+    } else if (c == '\t') {
+      out += "\\t";
+    } else if (c == '\r') {
+      out += "\\r";
+    } else {
+      static const char hex[] = "0123456789abcdef";
+      out += "\\x";
+      out += hex[u >> 4];
+      out += hex[u & 0xF];
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
 VehicleFileError::VehicleFileError(std::string file, std::string key, const std::string& message, int line,
                                    int column)
     : std::runtime_error([&] {
         std::string where = file;
         if (line > 0) where += ":" + std::to_string(line) + (column > 0 ? ":" + std::to_string(column) : "");
-        return where + ": " + (key.empty() ? "" : key + ": ") + message;
+        return one_line(where + ": " + (key.empty() ? "" : key + ": ") + message);
       }()),
       file_(std::move(file)),
       key_(std::move(key)),

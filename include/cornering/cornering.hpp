@@ -8,6 +8,7 @@
 #include "cornering/continuation.hpp"
 #include "cornering/csv.hpp"
 #include "cornering/differential.hpp"
+#include "cornering/json.hpp"
 #include "cornering/linear_theory.hpp"
 #include "cornering/load_transfer.hpp"
 #include "cornering/manoeuvre.hpp"

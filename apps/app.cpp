@@ -1,0 +1,23 @@
+#include "app.hpp"
+
+namespace cornering::cli {
+
+const char* command_list() { return "solve, sweep, paper, plot, coeffs"; }
+
+std::map<std::string, Command> build_app(CLI::App& app) {
+  app.description("cornering " + std::string(cornering::version()) +
+                  ": steady-state cornering of vehicles with a locked or open differential\n"
+                  "(Frendo, Greco & Guiggiani, Vehicle System Dynamics 44(6), 2006). SI units in and out,\n"
+                  "except where an option's name says otherwise (--steer-deg).");
+  app.set_version_flag("--version", std::string("cornering ") + cornering::version());
+  app.require_subcommand(0, 1);
+  std::map<std::string, Command> commands;
+  commands["solve"] = add_solve(app);
+  commands["coeffs"] = add_coeffs(app);
+  commands["sweep"] = add_sweep(app);
+  commands["paper"] = add_paper(app);
+  commands["plot"] = add_plot(app);
+  return commands;
+}
+
+}  // namespace cornering::cli

@@ -1,0 +1,28 @@
+# libFuzzer targets (clang only; the top-level CMakeLists.txt instruments the
+# whole build with -fsanitize=fuzzer-no-link,address,undefined when
+# CORNERING_BUILD_FUZZERS is ON):
+#   fuzz_vehicle_file  parse_vehicle() on arbitrary bytes
+#   fuzz_cli_args      the CLI11 app and the option validators on argument words
+# Seed corpora are copied into the build folder at configure time:
+#   seeds/vehicle_file  data/vehicles/*.toml and fuzz/seeds/vehicle/*
+#   seeds/cli_args      fuzz/seeds/cli/* (one argument word per line)
+# Run on a copy of a seed folder (libFuzzer adds to its first corpus folder), e.g.
+#   cp -r build-fuzz/fuzz/seeds/vehicle_file /tmp/corpus
+#   build-fuzz/fuzz/fuzz_vehicle_file -max_total_time=60 -dict=fuzz/vehicle_file.dict /tmp/corpus
+
+# The vehicle-file reader is compiled here once more with toml++ header-only,
+# so the TOML parser is instrumented too (Debian's toml++ is a shared library).
+add_executable(fuzz_vehicle_file fuzz_vehicle_file.cpp ${PROJECT_SOURCE_DIR}/src/vehicle_file.cpp)
+target_compile_definitions(fuzz_vehicle_file PRIVATE TOML_HEADER_ONLY=1)
+target_link_libraries(fuzz_vehicle_file PRIVATE cornering::cornering)
+target_link_options(fuzz_vehicle_file PRIVATE -fsanitize=fuzzer)
+
+add_executable(fuzz_cli_args fuzz_cli_args.cpp)
+target_link_libraries(fuzz_cli_args PRIVATE cornering_cli_lib)
+target_link_options(fuzz_cli_args PRIVATE -fsanitize=fuzzer)
+
+file(GLOB vehicle_seeds ${PROJECT_SOURCE_DIR}/data/vehicles/*.toml ${CMAKE_CURRENT_SOURCE_DIR}/seeds/vehicle/*)
+file(GLOB cli_seeds ${CMAKE_CURRENT_SOURCE_DIR}/seeds/cli/*)
+file(REMOVE_RECURSE ${CMAKE_CURRENT_BINARY_DIR}/seeds)
+file(COPY ${vehicle_seeds} DESTINATION ${CMAKE_CURRENT_BINARY_DIR}/seeds/vehicle_file)
+file(COPY ${cli_seeds} DESTINATION ${CMAKE_CURRENT_BINARY_DIR}/seeds/cli_args)

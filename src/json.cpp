@@ -1,0 +1,168 @@
+#include "cornering/json.hpp"
+
+#include "cornering/csv.hpp"
+
+#include <charconv>
+#include <cmath>
+
+namespace cornering {
+
+JsonWriter::JsonWriter(int pretty_depth) : pretty_depth_(pretty_depth) {}
+
+void JsonWriter::indent(std::size_t depth) {
+  text_ += '\n';
+  text_.append(2 * depth, ' ');
+}
+
+void JsonWriter::before_value() {
+  if (stack_.empty()) {
+    if (started_) throw JsonError("JSON: a second value after the complete first one");
+    started_ = true;
+    return;
+  }
+  Level& level = stack_.back();
+  if (level.object) {
+    if (!have_key_) throw JsonError("JSON: an object member without a key");
+    have_key_ = false;
+    return;  // key() wrote the separator
+  }
+  if (!level.empty) text_ += ',';
+  level.empty = false;
+  if (level.pretty) indent(stack_.size());
+}
+
+void JsonWriter::after_value() {
+  if (stack_.empty()) text_ += '\n';  // a complete document ends its line
+}
+
+void JsonWriter::open(bool object, char bracket) {
+  before_value();
+  text_ += bracket;
+  stack_.push_back({object, true, static_cast<int>(stack_.size()) < pretty_depth_});
+}
+
+void JsonWriter::close(bool object, char bracket) {
+  if (stack_.empty() || stack_.back().object != object || have_key_) {
+    throw JsonError(std::string("JSON: '") + bracket + "' does not close the open container");
+  }
+  const Level level = stack_.back();
+  stack_.pop_back();
+  if (level.pretty && !level.empty) indent(stack_.size());
+  text_ += bracket;
+  after_value();
+}
+
+JsonWriter& JsonWriter::begin_object() {
+  open(true, '{');
+  return *this;
+}
+JsonWriter& JsonWriter::end_object() {
+  close(true, '}');
+  return *this;
+}
+JsonWriter& JsonWriter::begin_array() {
+  open(false, '[');
+  return *this;
+}
+JsonWriter& JsonWriter::end_array() {
+  close(false, ']');
+  return *this;
+}
+
+JsonWriter& JsonWriter::key(std::string_view name) {
+  if (stack_.empty() || !stack_.back().object || have_key_) throw JsonError("JSON: a key outside an object");
+  Level& level = stack_.back();
+  if (!level.empty) text_ += ',';
+  level.empty = false;
+  if (level.pretty) indent(stack_.size());
+  quote(name);
+  text_ += level.pretty ? ": " : ":";
+  have_key_ = true;
+  return *this;
+}
+
+JsonWriter& JsonWriter::number(double x) {
+  if (!std::isfinite(x)) throw JsonError("JSON: a number must be finite, got " + format_double(x));
+  before_value();
+  char buffer[32];
+  const auto r = std::to_chars(buffer, buffer + sizeof buffer, x);  // shortest round trip
+  text_.append(buffer, r.ptr);
+  after_value();
+  return *this;
+}
+
+void JsonWriter::quote(std::string_view s) {
+  text_ += '"';
+  for (const char c : s) {
+    switch (c) {
+      case '"': text_ += "\\\""; break;
+      case '\\': text_ += "\\\\"; break;
+      case '\n': text_ += "\\n"; break;
+      case '\r': text_ += "\\r"; break;
+      case '\t': text_ += "\\t"; break;
+      default:
+        if (static_cast<unsigned char>(c) < 0x20) {
+          static const char hex[] = "0123456789abcdef";
+          text_ += "\\u00";
+          text_ += hex[(c >> 4) & 0xf];
+          text_ += hex[c & 0xf];
+        } else {
+          text_ += c;
+        }
+    }
+  }
+  text_ += '"';
+}
+
+JsonWriter& JsonWriter::string(std::string_view s) {
+  before_value();
+  quote(s);
+  after_value();
+  return *this;
+}
+
+JsonWriter& JsonWriter::boolean(bool b) {
+  before_value();
+  text_ += b ? "true" : "false";
+  after_value();
+  return *this;
+}
+
+JsonWriter& JsonWriter::null() {
+  before_value();
+  text_ += "null";
+  after_value();
+  return *this;
+}
+
+bool write_steady_state(JsonWriter& json, const SteadyState& s, double wheelbase,
+                        const std::vector<std::pair<std::string, double>>& extra) {
+  // In the order of steady_state_columns(), between "manoeuvre" and "stable".
+  const double values[] = {s.manoeuvre.held, s.ay,    s.u,    s.beta, s.rho,  s.delta, s.delta_minus_l_rho(wheelbase),
+                           s.alpha1,         s.alpha2, s.xi21, s.xi22, s.Mz2,  s.Fx21,  s.Fx22,
+                           s.Fy1,            s.Fy2,   s.Fz11, s.Fz12, s.Fz21, s.Fz22};
+  const std::vector<std::string_view>& columns = steady_state_columns();
+  static_assert(sizeof values / sizeof values[0] == 20, "one value per numeric column");
+  if (columns.size() != 22) throw JsonError("JSON: the steady-state columns changed; update write_steady_state");
+  for (double v : values) {
+    if (!std::isfinite(v)) return false;
+  }
+  for (const auto& [name, v] : extra) {
+    if (!std::isfinite(v)) return false;
+  }
+  json.begin_object();
+  json.key(columns[0]).string(to_string(s.manoeuvre.kind));
+  for (std::size_t i = 0; i < 20; ++i) json.key(columns[i + 1]).number(values[i]);
+  json.key(columns[21]).boolean(s.stable);
+  for (const auto& [name, v] : extra) json.key(name).number(v);
+  json.end_object();
+  return true;
+}
+
+std::string steady_state_json(const SteadyState& state, double wheelbase) {
+  JsonWriter json;
+  if (!write_steady_state(json, state, wheelbase)) return {};
+  return json.text();
+}
+
+}  // namespace cornering

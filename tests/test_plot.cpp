@@ -1,0 +1,241 @@
+// `cornering plot`: pictures from sweep CSVs (gnuplot), and clear failures.
+#include "support.hpp"
+
+#include <algorithm>
+#include <cstdint>
+#include <map>
+#include <regex>
+
+namespace {
+
+/// Everything between <g id="gnuplot_plot_N" ...> and the next plot group (or
+/// the end): gnuplot's svg terminal puts each plotted item in one such group.
+std::map<int, std::string> svg_plot_groups(const std::string& svg) {
+  std::map<int, std::string> groups;
+  const std::regex open("<g id=\"gnuplot_plot_([0-9]+)\"");
+  std::vector<std::pair<int, std::size_t>> starts;
+  for (auto it = std::sregex_iterator(svg.begin(), svg.end(), open); it != std::sregex_iterator(); ++it) {
+    starts.emplace_back(std::stoi((*it)[1].str()), static_cast<std::size_t>(it->position()));
+  }
+  for (std::size_t i = 0; i < starts.size(); ++i) {
+    const std::size_t end = i + 1 < starts.size() ? starts[i + 1].second : svg.size();
+    groups[starts[i].first] = svg.substr(starts[i].second, end - starts[i].second);
+  }
+  return groups;
+}
+
+std::size_t count(const std::string& text, const std::string& what) {
+  std::size_t n = 0;
+  for (std::size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + what.size())) ++n;
+  return n;
+}
+
+std::uint32_t big_endian32(const std::string& bytes, std::size_t at) {
+  std::uint32_t x = 0;
+  for (std::size_t i = 0; i < 4; ++i) x = (x << 8) | static_cast<unsigned char>(bytes.at(at + i));
+  return x;
+}
+
+/// The files of a folder, by name: a failed plot must leave no picture and no temporary file.
+std::vector<std::string> folder_listing(const std::filesystem::path& folder) {
+  std::vector<std::string> names;
+  for (const auto& entry : std::filesystem::directory_iterator(folder)) names.push_back(entry.path().filename().string());
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+/// A sweep CSV of the bundled car (Magic Formula tyres: every curve has a fold).
+std::string sweep_csv(const test::TempDir& dir) {
+  const std::string csv = dir.file("curves.csv");
+  const test::CliResult r = test::run_cli({"sweep", "--speed", "10,20,30", "-o", csv});
+  REQUIRE(r.exit_code == 0);
+  return csv;
+}
+
+}  // namespace
+
+TEST_CASE("plot: a sweep CSV gives a PNG of the requested size", "[plot]") {
+  test::TempDir dir;
+  const std::string csv = sweep_csv(dir);
+  const std::string png = dir.file("handling.png");
+  const test::CliResult r = test::run_cli({"plot", csv, "-o", png});
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  CHECK(r.out.empty());
+  const std::string bytes = test::read_file(png);
+  REQUIRE(bytes.size() > 10000);  // axes, labels, key and three curves: tens of kB
+  CHECK(bytes.substr(0, 8) == std::string("\x89PNG\r\n\x1a\n", 8));
+  CHECK(bytes.substr(12, 4) == "IHDR");
+  CHECK(big_endian32(bytes, 16) == 960);  // PlotOptions' default width and height
+  CHECK(big_endian32(bytes, 20) == 640);
+  // Nothing but the CSV and the picture: the temporary picture, script and log are gone.
+  CHECK(folder_listing(dir.path()) == std::vector<std::string>{"curves.csv", "handling.png"});
+}
+
+TEST_CASE("plot: the SVG has one plot group per curve and one for the folds", "[plot]") {
+  test::TempDir dir;
+  const std::string csv = sweep_csv(dir);
+  const std::string svg_file = dir.file("handling.svg");
+  const test::CliResult r = test::run_cli({"plot", csv, "-o", svg_file});
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  const std::string svg = test::read_file(svg_file);
+  REQUIRE(svg.rfind("<?xml", 0) == 0);
+  CHECK(svg.find("width=\"960\" height=\"640\"") != std::string::npos);
+  CHECK(svg.find("</svg>") != std::string::npos);
+
+  const std::map<int, std::string> groups = svg_plot_groups(svg);
+  REQUIRE(groups.size() == 4);  // u = 10, 20, 30 m/s, then the fold markers
+  const char* titles[] = {"u = 10 m/s", "u = 20 m/s", "u = 30 m/s", "fold"};
+  std::vector<std::string> colours;
+  for (int i = 1; i <= 3; ++i) {
+    const std::string& g = groups.at(i);
+    INFO("curve group " << i);
+    CHECK(g.find(std::string("<title>") + titles[i - 1] + "</title>") != std::string::npos);
+    // One line per curve: its path holds the key's sample and then the curve,
+    // dozens of vertices (the sweeps have 84-96 points; those past the fold
+    // that leave the frame are clipped).
+    const std::regex path("<path stroke='([^']*)'\\s+d='([^']*)'");
+    std::smatch m;
+    REQUIRE(std::regex_search(g, m, path));
+    colours.push_back(m[1].str());
+    CHECK(count(m[2].str(), "L") >= 40);
+    CHECK(count(g, "<path") == 1);
+  }
+  // Three manoeuvres, three colours.
+  CHECK(colours[0] != colours[1]);
+  CHECK(colours[1] != colours[2]);
+  CHECK(colours[0] != colours[2]);
+  // The fold group: one black marker per curve (each has exactly one fold),
+  // plus the one in the key.
+  const std::string& folds = groups.at(4);
+  CHECK(folds.find("<title>fold</title>") != std::string::npos);
+  CHECK(count(folds, "<use ") == 3 + 1);
+}
+
+TEST_CASE("plot: curves without a fold get no fold group", "[plot]") {
+  // Linear tyres never saturate: the curves end at --ay-max without a fold.
+  test::TempDir dir;
+  const std::string csv = dir.file("linear.csv");
+  REQUIRE(test::run_cli({"sweep", "--tyre", "linear", "--speed", "10,20", "--ay-max", "6", "-o", csv}).exit_code == 0);
+  const test::Csv parsed = test::parse_csv(test::read_file(csv));
+  for (const auto& row : parsed.rows) REQUIRE(row.at(parsed.column("point")) != "fold");
+
+  const std::string svg_file = dir.file("linear.svg");
+  const test::CliResult r = test::run_cli({"plot", csv, "-o", svg_file, "--y", "Mz2", "--title", "Mz2, linear tyres"});
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  const std::string svg = test::read_file(svg_file);
+  const std::map<int, std::string> groups = svg_plot_groups(svg);
+  REQUIRE(groups.size() == 2);
+  CHECK(groups.at(1).find("<title>u = 10 m/s (") == std::string::npos);  // no tyre column: no tyre in the title
+  CHECK(groups.at(1).find("<title>u = 10 m/s</title>") != std::string::npos);
+  CHECK(groups.at(2).find("<title>u = 20 m/s</title>") != std::string::npos);
+  CHECK(svg.find("Mz2, linear tyres") != std::string::npos);
+}
+
+TEST_CASE("plot: the understeer gradient, empty at the folds, still draws every curve", "[plot]") {
+  test::TempDir dir;
+  const std::string csv = sweep_csv(dir);
+  const std::string svg_file = dir.file("k.svg");
+  const test::CliResult r = test::run_cli({"plot", csv, "-o", svg_file, "--y", "understeer_gradient"});
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  // The fold rows have no value to draw, so there are no fold markers.
+  CHECK(svg_plot_groups(test::read_file(svg_file)).size() == 3);
+}
+
+TEST_CASE("plot: a CSV without the needed columns fails clearly and writes nothing", "[plot]") {
+  test::TempDir dir;
+  // A `solve` CSV: steady states, but no `curve` column.
+  const std::string solve_csv = dir.file("solve.csv");
+  REQUIRE(test::run_cli({"solve", "--speed", "20", "--ay", "2,4", "-o", solve_csv}).exit_code == 0);
+  const std::vector<std::string> before = folder_listing(dir.path());
+  for (const char* picture : {"out.png", "out.svg"}) {
+    const test::CliResult r = test::run_cli({"plot", solve_csv, "-o", dir.file(picture)});
+    INFO(picture << ": " << r.err);
+    CHECK(r.exit_code == 2);  // a usage error
+    CHECK(r.err.find("the CSV has no column \"curve\"") != std::string::npos);
+    CHECK(r.err.find("cornering sweep") != std::string::npos);  // says what it reads
+    CHECK(r.out.empty());
+  }
+  CHECK(folder_listing(dir.path()) == before);
+
+  // A sweep CSV without the handling-diagram ordinate.
+  const std::string full = test::read_file(sweep_csv(dir));
+  std::string cut;
+  {
+    std::istringstream in(full);
+    std::string line;
+    const int drop = test::parse_csv(full).column("delta_minus_l_rho");
+    while (std::getline(in, line)) {
+      std::vector<std::string> f = test::split(line);
+      f.erase(f.begin() + drop);
+      for (std::size_t i = 0; i < f.size(); ++i) cut += (i ? "," : "") + f[i];
+      cut += "\n";
+    }
+  }
+  const std::string no_ordinate = dir.write("no_ordinate.csv", cut);
+  test::CliResult r = test::run_cli({"plot", no_ordinate, "-o", dir.file("out.svg")});
+  CHECK(r.exit_code == 2);
+  CHECK(r.err.find("no column \"delta_minus_l_rho\"") != std::string::npos);
+  // ... while another ordinate of the same file still plots.
+  r = test::run_cli({"plot", no_ordinate, "-o", dir.file("beta.svg"), "--y", "beta"});
+  CHECK(r.exit_code == 0);
+  CHECK(svg_plot_groups(test::read_file(dir.file("beta.svg"))).size() == 4);
+
+  r = test::run_cli({"plot", no_ordinate, "-o", dir.file("x.svg"), "--y", "no_such_column"});
+  CHECK(r.exit_code == 2);
+  CHECK(r.err.find("no column \"no_such_column\"") != std::string::npos);
+
+  // Empty, header only, ragged, unknown picture type, missing input.
+  r = test::run_cli({"plot", dir.write("empty.csv", ""), "-o", dir.file("x.svg")});
+  CHECK(r.exit_code == 2);
+  CHECK(r.err.find("the CSV is empty") != std::string::npos);
+  r = test::run_cli({"plot", dir.write("header.csv", full.substr(0, full.find('\n') + 1)), "-o", dir.file("x.svg")});
+  CHECK(r.exit_code == 2);
+  CHECK(r.err.find("holds no curve") != std::string::npos);
+  r = test::run_cli({"plot", dir.write("ragged.csv", full.substr(0, full.find('\n') + 1) + "0,speed,20\n"), "-o",
+                     dir.file("x.svg")});
+  CHECK(r.exit_code == 2);
+  CHECK(r.err.find("CSV row 2 has 3 fields") != std::string::npos);
+  r = test::run_cli({"plot", dir.file("curves.csv"), "-o", dir.file("x.pdf")});
+  CHECK(r.exit_code == 2);
+  CHECK(r.err.find("must be a .png or .svg file") != std::string::npos);
+  r = test::run_cli({"plot", dir.file("missing.csv"), "-o", dir.file("x.svg")});
+  CHECK(r.exit_code == 2);
+  CHECK(r.err.find("cannot read") != std::string::npos);
+  CHECK_FALSE(std::filesystem::exists(dir.file("x.svg")));
+  CHECK_FALSE(std::filesystem::exists(dir.file("x.pdf")));
+}
+
+TEST_CASE("plot: the library call reports a bad CSV as bad input", "[plot]") {
+  test::TempDir dir;
+  const std::string out = dir.file("out.svg");
+  try {
+    cornering::plot_curves("ay,delta_minus_l_rho\n1,0.01\n", out);
+    FAIL("plot_curves accepted a CSV without a curve column");
+  } catch (const cornering::PlotError& e) {
+    CHECK(e.kind() == cornering::PlotError::Kind::bad_input);
+    CHECK(std::string(e.what()).find("\"curve\"") != std::string::npos);
+  }
+  CHECK_FALSE(std::filesystem::exists(out));
+  // The smallest usable CSV: one curve of two points.
+  cornering::plot_curves("curve,ay,delta_minus_l_rho\n0,0,0\n0,1,0.01\n", out);
+  CHECK(svg_plot_groups(test::read_file(out)).size() == 1);
+}
+
+TEST_CASE("plot: without gnuplot the error says how to install it", "[plot]") {
+  test::TempDir dir;
+  const std::string csv = sweep_csv(dir);
+  const char* path = std::getenv("PATH");
+  const std::string saved = path ? path : "";
+  // The shell and the CLI are started by absolute path; gnuplot is looked up in PATH.
+  ::setenv("PATH", dir.path().c_str(), 1);
+  const test::CliResult r = test::run_cli({"plot", csv, "-o", dir.file("out.svg")});
+  ::setenv("PATH", saved.c_str(), 1);
+  CHECK(r.exit_code == 5);  // an I/O error: the tool is missing
+  CHECK(r.err.find("gnuplot is not installed") != std::string::npos);
+  CHECK(r.err.find("apt-get install gnuplot-nox") != std::string::npos);
+  CHECK_FALSE(std::filesystem::exists(dir.file("out.svg")));
+}
