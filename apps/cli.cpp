@@ -208,9 +208,16 @@ Study make_study(const ModelArgs& model, const StudyArgs& args) {
   }
   s.variants = study_variants(ranges);
   s.vehicles.reserve(s.variants.size());
+  // The file (with its --set) is read once; each variant is a checked copy.
+  const Vehicle base = load_vehicle(model);
+  const std::string source = model.vehicle.empty() ? "<built-in compact_rwd.toml>" : model.vehicle;
   for (const Variant& variant : s.variants) {
     if (interrupt_flag().load()) throw Failure(kInterrupted, "interrupted while reading the variants; nothing was solved");
-    s.vehicles.push_back(load_vehicle(model, variant.overrides));
+    try {
+      s.vehicles.push_back(variant.overrides.empty() ? base : apply_overrides(base, variant.overrides, source));
+    } catch (const VehicleFileError& e) {
+      throw Failure(kVehicleError, e.what());
+    }
   }
   return s;
 }
@@ -259,5 +266,29 @@ std::string read_text_file(const std::string& path) {
   std::ostringstream s;
   s << in.rdbuf();
   return s.str();
+}
+}  // namespace cornering::cli
+
+namespace cornering::cli {
+Output::Output(const std::string& path) {
+  try {
+    file_ = std::make_unique<OutputFile>(path);
+  } catch (const OutputError& e) {
+    throw Failure(kIoError, e.what());
+  }
+}
+void Output::write(std::string_view text) {
+  try {
+    file_->write(text);
+  } catch (const OutputError& e) {
+    throw Failure(kIoError, e.what());
+  }
+}
+void Output::commit() {
+  try {
+    file_->commit();
+  } catch (const OutputError& e) {
+    throw Failure(kIoError, e.what());
+  }
 }
 }  // namespace cornering::cli

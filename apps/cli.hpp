@@ -6,6 +6,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -114,4 +115,17 @@ std::string read_text_file(const std::string& path);
 void plot_or_fail(const std::string& csv_text, const std::string& output, const PlotOptions& options);
 /// Renders a figure of `cornering paper --plot` beside its CSV.
 void plot_paper_figure(const std::string& csv_path, const std::string& file, const std::string& title);
+}  // namespace cornering::cli
+
+namespace cornering::cli {
+/// An OutputFile whose failures are Failure(kIoError).
+class Output {
+ public:
+  explicit Output(const std::string& path);
+  void write(std::string_view text);
+  void commit();
+
+ private:
+  std::unique_ptr<OutputFile> file_;
+};
 }  // namespace cornering::cli

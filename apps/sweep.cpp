@@ -56,9 +56,13 @@ int run_sweep_curves(const ModelArgs& model_args, const std::vector<Manoeuvre>& 
   };
   std::vector<VariantResult> results(n);
   Progress progress(n, "sweep");
+  // Rows stream into the output as variants finish (a temporary file, renamed
+  // when complete), so a study of any size needs no copy of its whole CSV.
   CsvWriter csv(study.keys);
   csv.curve_header();
-  std::string text = csv.text();
+  Output out(output);
+  out.write(csv.text());
+  std::string text = plot.empty() ? std::string() : csv.text();  // only what the picture needs
   bool incomplete = false;
   std::size_t skipped = 0;
   std::vector<std::string> failed_variants;
@@ -105,7 +109,8 @@ int run_sweep_curves(const ModelArgs& model_args, const std::vector<Manoeuvre>& 
   auto done = [&](std::size_t i) {
     progress.step();
     VariantResult& result = results[i];
-    text += result.rows;
+    out.write(result.rows);
+    if (!plot.empty()) text += result.rows;
     for (const std::string& line : result.summaries) {
       if (!line.empty()) std::cerr << line << "\n";
     }
@@ -124,7 +129,7 @@ int run_sweep_curves(const ModelArgs& model_args, const std::vector<Manoeuvre>& 
   };
   parallel_for(n, study_args.jobs, work, done);
 
-  write(output, text);
+  out.commit();
   if (!plot.empty()) plot_or_fail(text, plot, PlotOptions{});
   if (!failed_variants.empty()) {
     std::cerr << "cornering sweep: " << failed_variants.size() << " of " << n << " variants did not complete:";

@@ -73,38 +73,59 @@ void check_output_path(const std::string& path) {
   if (::access(folder.c_str(), W_OK) != 0) fail(path, "the folder " + folder + " is not writable", errno);
 }
 
-void write_output(const std::string& path, std::string_view text) {
-  if (path == "-") {
-    if (!write_all(STDOUT_FILENO, text)) fail("standard output", "write failed", errno);
+OutputFile::OutputFile(std::string path) : path_(std::move(path)) {
+  if (path_ == "-") {
+    fd_ = STDOUT_FILENO;
     return;
   }
-  check_output_path(path);
-  if (is_special(path)) {
-    const int fd = ::open(path.c_str(), O_WRONLY | O_CLOEXEC);
-    if (fd < 0) fail(path, "cannot open it", errno);
-    const bool written = write_all(fd, text);
-    const int error = errno;
-    if (::close(fd) != 0 || !written) fail(path, "write failed", written ? errno : error);
+  check_output_path(path_);
+  if (is_special(path_)) {  // a device or FIFO: written in place
+    fd_ = ::open(path_.c_str(), O_WRONLY | O_CLOEXEC);
+    if (fd_ < 0) fail(path_, "cannot open it", errno);
     return;
   }
-  const std::string target = resolved(path);
+  target_ = resolved(path_);
   static std::atomic<unsigned> counter{0};
-  const std::string temporary = target + ".tmp." + std::to_string(::getpid()) + "." + std::to_string(counter++);
-  const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
-  if (fd < 0) fail(path, "cannot create the temporary file " + temporary, errno);
+  temporary_ = target_ + ".tmp." + std::to_string(::getpid()) + "." + std::to_string(counter++);
+  fd_ = ::open(temporary_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
+  if (fd_ < 0) fail(path_, "cannot create the temporary file " + temporary_, errno);
+}
+
+OutputFile::~OutputFile() {
+  if (fd_ >= 0 && fd_ != STDOUT_FILENO) ::close(fd_);
+  if (!temporary_.empty() && !committed_) ::unlink(temporary_.c_str());
+}
+
+void OutputFile::write(std::string_view text) {
+  if (committed_) throw OutputError("cannot write " + path_ + ": already complete");
+  if (!write_all(fd_, text)) fail(path_ == "-" ? "standard output" : path_, "write failed", errno);
+}
+
+void OutputFile::commit() {
+  if (committed_) return;
+  committed_ = true;
+  if (fd_ == STDOUT_FILENO) return;
   // No fsync: the rename makes the file appear whole to every reader; durability
   // against a crash of the machine itself is not what this guards.
-  const bool written = write_all(fd, text);
-  const int error = errno;
-  if (::close(fd) != 0 || !written) {
-    ::unlink(temporary.c_str());
-    fail(path, "write failed", written ? errno : error);
-  }
-  if (std::rename(temporary.c_str(), target.c_str()) != 0) {
+  const int fd = fd_;
+  fd_ = -1;
+  if (::close(fd) != 0) {
     const int e = errno;
-    ::unlink(temporary.c_str());
-    fail(path, "cannot rename the temporary file into place", e);
+    if (!temporary_.empty()) ::unlink(temporary_.c_str());
+    fail(path_, "write failed", e);
   }
+  if (temporary_.empty()) return;
+  if (std::rename(temporary_.c_str(), target_.c_str()) != 0) {
+    const int e = errno;
+    ::unlink(temporary_.c_str());
+    fail(path_, "cannot rename the temporary file into place", e);
+  }
+}
+
+void write_output(const std::string& path, std::string_view text) {
+  OutputFile file(path);
+  file.write(text);
+  file.commit();
 }
 
 }  // namespace cornering

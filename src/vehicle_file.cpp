@@ -372,10 +372,37 @@ void check_derived(const Vehicle& v, const std::string& source) {
 
 /// Parses an override value: a number for numeric keys, the text itself for
 /// string keys (quotes optional).
+/// The number an override gives a numeric key: strict decimal (no leading
+/// spaces, no hexadecimal, nothing left over) and within the key's range.
+double override_number(const KeySpec& spec, const KeyOverride& o) {
+  const std::string source = "--set " + o.first + "=" + o.second;
+  double x = 0.0;
+  const char* begin = o.second.data();
+  const char* end = begin + o.second.size();
+  const auto parsed = std::from_chars(begin, end, x);
+  if (o.second.empty() || parsed.ec != std::errc() || parsed.ptr != end) {
+    throw VehicleFileError(source, o.first, "expected " + std::string(spec.what) + " as a number, got \"" +
+                                                o.second + "\"");
+  }
+  if (!spec.range.contains(x)) throw VehicleFileError(source, o.first, range_expectation(spec, x) + ", got " + o.second);
+  return x;
+}
+
+/// The text an override gives a string key (quotes optional).
+std::string override_text(const KeyOverride& o) {
+  const std::string& t = o.second;
+  return t.size() >= 2 && t.front() == '"' && t.back() == '"' ? t.substr(1, t.size() - 2) : t;
+}
+
+const KeySpec& override_spec(const KeyOverride& o) {
+  const KeySpec* spec = find_spec(o.first);
+  if (!spec) throw VehicleFileError("--set " + o.first + "=" + o.second, o.first, unknown_key_message(o.first));
+  return *spec;
+}
+
 void apply_override(toml::table& root, const KeyOverride& o) {
   const std::string source = "--set " + o.first + "=" + o.second;
-  const KeySpec* spec = find_spec(o.first);
-  if (!spec) throw VehicleFileError(source, o.first, unknown_key_message(o.first));
+  const KeySpec* spec = &override_spec(o);
   const std::size_t dot = o.first.find('.');
   toml::table* table = &root;
   std::string leaf = o.first;
@@ -387,24 +414,31 @@ void apply_override(toml::table& root, const KeyOverride& o) {
     if (!table) throw VehicleFileError(source, section, "is not a table in the vehicle file");
   }
   if (spec->kind == Kind::text) {
-    std::string text = o.second;
-    if (text.size() >= 2 && text.front() == '"' && text.back() == '"') text = text.substr(1, text.size() - 2);
-    table->insert_or_assign(leaf, text);
+    table->insert_or_assign(leaf, override_text(o));
     return;
   }
-  // Strict decimal: no leading spaces, no hexadecimal, nothing left over.
-  double x = 0.0;
-  const char* begin = o.second.data();
-  const char* end = begin + o.second.size();
-  const auto parsed = std::from_chars(begin, end, x);
-  if (o.second.empty() || parsed.ec != std::errc() || parsed.ptr != end) {
-    throw VehicleFileError(source, o.first, "expected " + std::string(spec->what) + " as a number, got \"" +
-                                                o.second + "\"");
+  table->insert_or_assign(leaf, override_number(*spec, o));
+}
+
+/// Sets a string key, checking its value.
+void assign_text(Vehicle& v, const KeySpec& s, const std::string& value, const std::string& source,
+                 const LineMap* lines) {
+  const std::string key(s.key);
+  if (key == "name") {
+    v.name = value;
+  } else if (key == "drivetrain.driven_axle") {
+    if (value != "rear") {
+      fail(source, s.key, "expected \"rear\" (the model drives the rear axle), got \"" + value + "\"", lines);
+    }
+  } else if (key == "drivetrain.differential") {
+    if (value == "locked") {
+      v.differential = Differential::locked;
+    } else if (value == "open") {
+      v.differential = Differential::open;
+    } else {
+      fail(source, s.key, "expected \"locked\" or \"open\", got \"" + value + "\"", lines);
+    }
   }
-  if (!spec->range.contains(x)) {
-    throw VehicleFileError(source, o.first, range_expectation(*spec, x) + ", got " + o.second);
-  }
-  table->insert_or_assign(leaf, x);
 }
 
 Vehicle from_table(const toml::table& root, const std::string& source, const std::vector<KeyOverride>& overrides) {
@@ -429,23 +463,7 @@ Vehicle from_table(const toml::table& root, const std::string& source, const std
     if (s.kind == Kind::text) {
       const auto* text = node->as_string();
       if (!text) fail(source, s.key, "expected " + std::string(s.what) + ", got " + node_type_name(*node), &lines);
-      const std::string value = text->get();
-      const std::string key(s.key);
-      if (key == "name") {
-        v.name = value;
-      } else if (key == "drivetrain.driven_axle") {
-        if (value != "rear") {
-          fail(source, s.key, "expected \"rear\" (the model drives the rear axle), got \"" + value + "\"", &lines);
-        }
-      } else if (key == "drivetrain.differential") {
-        if (value == "locked") {
-          v.differential = Differential::locked;
-        } else if (value == "open") {
-          v.differential = Differential::open;
-        } else {
-          fail(source, s.key, "expected \"locked\" or \"open\", got \"" + value + "\"", &lines);
-        }
-      }
+      assign_text(v, s, text->get(), source, &lines);
       continue;
     }
     double value = 0.0;
@@ -490,6 +508,22 @@ Vehicle read_vehicle_file(const std::string& path, const std::vector<KeyOverride
 }
 
 void validate(const Vehicle& vehicle, const std::string& source) { validate_impl(vehicle, source, nullptr); }
+
+Vehicle apply_overrides(const Vehicle& base, const std::vector<KeyOverride>& overrides, const std::string& source) {
+  Vehicle v = base;
+  LineMap lines;
+  for (const KeyOverride& o : overrides) {
+    const KeySpec& spec = override_spec(o);
+    lines[spec.key] = {-1, -1};  // messages then say the value came from --set
+    if (spec.kind == Kind::text) {
+      assign_text(v, spec, override_text(o), source, &lines);
+    } else {
+      *spec.field(v) = override_number(spec, o);
+    }
+  }
+  validate_impl(v, source, &lines);
+  return v;
+}
 
 Vehicle reference_vehicle() { return parse_vehicle(reference_vehicle_toml(), "<built-in compact_rwd.toml>"); }
 

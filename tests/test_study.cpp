@@ -174,3 +174,47 @@ TEST_CASE("sweep rows agree with solve at the same ay", "[study][cli][continuati
     CHECK(std::abs(points.number(k, "Mz2") - curve.number(rows[k], "Mz2")) < 1e-4);
   }
 }
+
+TEST_CASE("apply_overrides checks exactly what parse_vehicle does, without TOML", "[study][vehicle_file]") {
+  const Vehicle base = reference_vehicle();
+  const std::string source = "<built-in compact_rwd.toml>";
+  const std::vector<std::vector<KeyOverride>> good = {
+      {{"body.mass", "1300"}},
+      {{"rear_axle.roll_stiffness", "30000"}, {"front_tyre.E", "-0.2"}},
+      {{"drivetrain.differential", "open"}, {"name", "\"renamed\""}},
+  };
+  for (const auto& o : good) {
+    const Vehicle a = apply_overrides(base, o, source);
+    const Vehicle b = parse_vehicle(reference_vehicle_toml(), source, o);
+    for (const std::string& key : vehicle_keys()) {
+      if (key == "name" || key.rfind("drivetrain.", 0) == 0) continue;
+      CHECK(vehicle_value(a, key) == vehicle_value(b, key));
+    }
+    CHECK(a.name == b.name);
+    CHECK(a.differential == b.differential);
+  }
+  const std::vector<KeyOverride> bad[] = {
+      {{"body.masss", "1"}},
+      {{"body.mass", "heavy"}},
+      {{"body.mass", "-1"}},
+      {{"body.mass", "1e-300"}},                        // out of scale: caught by the later check
+      {{"rear_axle.roll_centre_height", "0.9"}},        // above the centre of mass
+      {{"drivetrain.differential", "limited"}},
+  };
+  for (const auto& o : bad) {
+    std::string a, b;
+    try {
+      apply_overrides(base, o, source);
+    } catch (const VehicleFileError& e) {
+      a = e.what();
+    }
+    try {
+      parse_vehicle(reference_vehicle_toml(), source, o);
+    } catch (const VehicleFileError& e) {
+      b = e.what();
+    }
+    INFO(o[0].first << "=" << o[0].second);
+    CHECK_FALSE(a.empty());
+    CHECK(a == b);
+  }
+}

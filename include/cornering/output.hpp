@@ -17,6 +17,31 @@ class OutputError : public std::runtime_error {
 /// over `path` only when complete, so a reader never sees a partial file. "-" writes to standard output. Throws OutputError.
 void write_output(const std::string& path, std::string_view text);
 
+/// An output written in pieces and seen only when complete: the pieces go to
+/// a temporary file in the same folder, renamed over the path by commit().
+/// Destroyed without commit() (an error, an exception), it removes the
+/// temporary and leaves the path as it was. "-" streams to standard output; a
+/// device or FIFO (-o /dev/null) is written in place; a symbolic link's target
+/// is replaced, not the link. Throws OutputError.
+class OutputFile {
+ public:
+  explicit OutputFile(std::string path);
+  ~OutputFile();
+  OutputFile(const OutputFile&) = delete;
+  OutputFile& operator=(const OutputFile&) = delete;
+
+  void write(std::string_view text);
+  /// Makes the file appear whole under its name.
+  void commit();
+
+ private:
+  std::string path_;
+  std::string target_;
+  std::string temporary_;
+  int fd_ = -1;
+  bool committed_ = false;
+};
+
 /// Checks early that `path` can be written (its folder exists and is
 /// writable), so a long computation does not end in an I/O error. Throws
 /// OutputError. "-" always passes.

@@ -51,6 +51,11 @@ Vehicle reference_vehicle();
 /// The text of the bundled reference vehicle file.
 std::string_view reference_vehicle_toml();
 
+/// A valid vehicle with --set style overrides applied, checked exactly as
+/// parse_vehicle(text, source, overrides) checks them, without reparsing any
+/// TOML (a parameter study makes thousands). Throws VehicleFileError.
+Vehicle apply_overrides(const Vehicle& base, const std::vector<KeyOverride>& overrides, const std::string& source);
+
 /// Checks the physical ranges of a vehicle built in code; throws
 /// VehicleFileError with `source` as the file name.
 void validate(const Vehicle& vehicle, const std::string& source = "<vehicle>");
