@@ -51,3 +51,17 @@ done
 cmp -s "$tmp/study1.csv" "$tmp/study2.csv" && same=identical || same=DIFFERENT
 echo "- --jobs 1: $(cat "$tmp/study1") ms; --jobs 2: $(cat "$tmp/study2") ms;" \
      "speed-up $(echo "scale=2; $(cat "$tmp/study1") / $(cat "$tmp/study2")" | bc)x; outputs $same"
+# What the machine allows: two independent --jobs 1 runs at once. On a machine
+# whose two cores are truly independent they take as long as one alone.
+pair_ms() {
+  local t0 t1
+  t0=$(date +%s%N)
+  "$cli" "${study[@]}" --jobs 1 -o "$tmp/pa.csv" > /dev/null 2>&1 &
+  "$cli" "${study[@]}" --jobs 1 -o "$tmp/pb.csv" > /dev/null 2>&1
+  wait
+  t1=$(date +%s%N)
+  echo "scale=3; ($t1 - $t0) / 1000000" | bc
+}
+for i in 1 2 3; do pair_ms; done | median > "$tmp/pair"
+echo "- two independent --jobs 1 runs at once: $(cat "$tmp/pair") ms, so this machine's ceiling for 2 threads is" \
+     "$(echo "scale=2; 2 * $(cat "$tmp/study1") / $(cat "$tmp/pair")" | bc)x"

@@ -1,5 +1,6 @@
 #include "cornering/csv.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 
@@ -79,12 +80,19 @@ bool CsvWriter::state_fields(const SteadyState& s, double wheelbase) {
   for (double v : values) {
     if (!std::isfinite(v)) return false;
   }
-  field(to_string(s.manoeuvre.kind));
+  // The fields go into one stack buffer and the string grows once per row:
+  // appending field by field made small copies the largest cost of a study.
+  char row[32 * 24];
+  char* at = row;
+  const std::string_view kind = to_string(s.manoeuvre.kind);
+  at = std::copy(kind.begin(), kind.end(), at);
   for (double v : values) {
-    text_ += ',';
-    number(v);
+    *at++ = ',';
+    at = std::to_chars(at, row + sizeof row, v).ptr;
   }
-  text_ += s.stable ? ",1" : ",0";
+  *at++ = ',';
+  *at++ = s.stable ? '1' : '0';
+  text_.append(row, at);
   return true;
 }
 
