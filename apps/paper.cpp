@@ -79,55 +79,67 @@ int run_paper(const PaperArgs& args) {
   const Vehicle car = reference_vehicle();
   const double l = derive(car).l;
 
-  // Each distinct (tyre, manoeuvre) curve is traced once and shared by the figures.
-  CurveTracer linear_tracer(Model(car, {TyreModel::linear}), [] {
-    ContinuationOptions o;
-    o.ay_end = kLinearAyEnd;
-    return o;
-  }());
+  // Each distinct (tyre, manoeuvre) curve is traced once and shared by the
+  // figures; curves, then figures, are computed on every core.
+  const std::vector<Figure> figs = figures();
+  struct Job {
+    TyreModel tyre;
+    Manoeuvre manoeuvre;
+  };
+  std::vector<Job> jobs;
+  auto index_of = [&](TyreModel t, const Manoeuvre& m) {
+    for (std::size_t i = 0; i < jobs.size(); ++i) {
+      if (jobs[i].tyre == t && jobs[i].manoeuvre.kind == m.kind && jobs[i].manoeuvre.held == m.held) return i;
+    }
+    jobs.push_back({t, m});
+    return jobs.size() - 1;
+  };
+  std::vector<std::vector<std::size_t>> figure_curves(figs.size());
+  for (std::size_t f = 0; f < figs.size(); ++f) {
+    for (TyreModel t : figs[f].tyres) {
+      for (const Manoeuvre& m : figs[f].manoeuvres) figure_curves[f].push_back(index_of(t, m));
+    }
+  }
+  ContinuationOptions linear_options;
+  linear_options.ay_end = kLinearAyEnd;
+  linear_options.cancel = &interrupt_flag();
   ContinuationOptions mf_options;
   mf_options.cancel = &interrupt_flag();
-  CurveTracer mf_tracer(Model(car, {TyreModel::magic_formula}), mf_options);
-  struct Key {
-    TyreModel tyre;
-    ManoeuvreKind kind;
-    double held;
-    bool operator<(const Key& o) const {
-      return std::tie(tyre, kind, held) < std::tie(o.tyre, o.kind, o.held);
-    }
-  };
-  std::map<Key, Curve> traced;
+  const int threads = default_jobs();
+  std::vector<std::unique_ptr<CurveTracer>> linear_tracers(threads), mf_tracers(threads);
+  std::vector<Curve> curves(jobs.size());
+  parallel_for(jobs.size(), threads, [&](std::size_t i, int worker) {
+    const bool mf = jobs[i].tyre == TyreModel::magic_formula;
+    std::unique_ptr<CurveTracer>& tracer = (mf ? mf_tracers : linear_tracers)[worker];
+    if (!tracer) tracer = std::make_unique<CurveTracer>(Model(car, {jobs[i].tyre}), mf ? mf_options : linear_options);
+    tracer->trace(jobs[i].manoeuvre, curves[i]);
+  });
   bool incomplete = false;
-  auto curve_of = [&](TyreModel t, const Manoeuvre& m) -> const Curve& {
-    const Key key{t, m.kind, m.held};
-    auto it = traced.find(key);
-    if (it == traced.end()) {
-      Curve c = (t == TyreModel::magic_formula ? mf_tracer : linear_tracer).trace(m);
-      if (!c.complete()) {
-        incomplete = true;
-        std::cerr << "cornering paper: " << to_string(t) << " " << describe(m) << ": " << c.stop_message << "\n";
-      }
-      it = traced.emplace(key, std::move(c)).first;
+  for (std::size_t i = 0; i < jobs.size(); ++i) {
+    if (!curves[i].complete()) {
+      incomplete = true;
+      std::cerr << "cornering paper: " << to_string(jobs[i].tyre) << " " << describe(jobs[i].manoeuvre) << ": "
+                << curves[i].stop_message << "\n";
     }
-    return it->second;
-  };
+  }
 
-  for (const Figure& fig : figures()) {
+  std::vector<std::string> texts(figs.size());
+  parallel_for(figs.size(), threads, [&](std::size_t f, int) {
     CsvWriter csv({"tyre"});
     csv.curve_header();
     int id = 0;
-    for (TyreModel t : fig.tyres) {
-      for (const Manoeuvre& m : fig.manoeuvres) {
-        const Curve& c = curve_of(t, m);
-        const std::vector<std::string> extra = {std::string(to_string(t))};
-        for (const CurvePoint& p : c.points) csv.curve_row(id, p, l, extra);
-        ++id;
-      }
+    for (const std::size_t i : figure_curves[f]) {
+      const std::vector<std::string> extra = {std::string(to_string(jobs[i].tyre))};
+      for (const CurvePoint& p : curves[i].points) csv.curve_row(id, p, l, extra);
+      ++id;
     }
-    const std::string path = (std::filesystem::path(args.directory) / fig.file).string();
-    write(path, csv.text());
-    std::cerr << path << ": " << fig.title << " (" << id << " curves)\n";
-    if (args.plot) plot_paper_figure(path, fig.file, fig.title);
+    texts[f] = csv.text();
+  });
+  for (std::size_t f = 0; f < figs.size(); ++f) {
+    const std::string path = (std::filesystem::path(args.directory) / figs[f].file).string();
+    write(path, texts[f]);
+    std::cerr << path << ": " << figs[f].title << " (" << figure_curves[f].size() << " curves)\n";
+    if (args.plot) plot_paper_figure(path, figs[f].file, figs[f].title);
   }
   if (interrupt_flag().load()) return kInterrupted;
   return incomplete ? kNoSteadyState : kOk;
