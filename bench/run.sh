@@ -10,10 +10,11 @@ tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 
 median() { sort -g | awk '{a[NR]=$1} END {print (NR % 2) ? a[(NR+1)/2] : (a[NR/2] + a[NR/2+1]) / 2}'; }
-ms_of() {  # wall milliseconds of one run of "$@"
-  local t0 t1
-  t0=$(date +%s%N); "$@" > /dev/null 2>&1; t1=$(date +%s%N)
-  echo "scale=3; ($t1 - $t0) / 1000000" | bc
+ms_of() {  # wall milliseconds of one run of "$@" (bash's clock: no process forked to read it)
+  local t0=$EPOCHREALTIME
+  "$@" > /dev/null 2>&1
+  local t1=$EPOCHREALTIME
+  awk -v a="$t0" -v b="$t1" 'BEGIN { printf "%.3f\n", (b - a) * 1000 }'
 }
 
 echo "## Machine"
@@ -54,13 +55,12 @@ echo "- --jobs 1: $(cat "$tmp/study1") ms; --jobs 2: $(cat "$tmp/study2") ms;" \
 # What the machine allows: two independent --jobs 1 runs at once. On a machine
 # whose two cores are truly independent they take as long as one alone.
 pair_ms() {
-  local t0 t1
-  t0=$(date +%s%N)
+  local t0=$EPOCHREALTIME
   "$cli" "${study[@]}" --jobs 1 -o "$tmp/pa.csv" > /dev/null 2>&1 &
   "$cli" "${study[@]}" --jobs 1 -o "$tmp/pb.csv" > /dev/null 2>&1
   wait
-  t1=$(date +%s%N)
-  echo "scale=3; ($t1 - $t0) / 1000000" | bc
+  local t1=$EPOCHREALTIME
+  awk -v a="$t0" -v b="$t1" 'BEGIN { printf "%.3f\n", (b - a) * 1000 }'
 }
 for i in 1 2 3; do pair_ms; done | median > "$tmp/pair"
 echo "- two independent --jobs 1 runs at once: $(cat "$tmp/pair") ms, so this machine's ceiling for 2 threads is" \
