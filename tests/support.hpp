@@ -132,6 +132,23 @@ inline Csv parse_csv(const std::string& text) {
   return csv;
 }
 
+/// max |F| of the scaled steady-state equations at a reported state, found
+/// again from the state alone: an answer must be a solution.
+template <class Diff>
+double residual_norm(const cornering::Model& model, const cornering::SteadyState& s) {
+  const cornering::SteadyStateSystem<Diff> sys(model, s.manoeuvre);
+  const auto y = sys.pack(cornering::kinematics_of(s));
+  typename cornering::SteadyStateSystem<Diff>::template Residual<double> F;
+  if (!sys(y, F).ok()) return INFINITY;
+  return F.cwiseAbs().maxCoeff();
+}
+
+inline double residual_norm(const cornering::Model& model, const cornering::SteadyState& s) {
+  return model.differential() == cornering::Differential::locked
+             ? residual_norm<cornering::LockedDifferential>(model, s)
+             : residual_norm<cornering::OpenDifferential>(model, s);
+}
+
 inline std::string data_file(const std::string& relative) { return std::string(CORNERING_DATA_DIR) + "/" + relative; }
 
 }  // namespace test

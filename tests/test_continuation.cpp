@@ -21,21 +21,6 @@ std::vector<Manoeuvre> three_manoeuvres() {
           Manoeuvre::constant_radius(35.0)};
 }
 
-/// max |F| of the scaled steady-state equations at a reported state.
-template <class Diff>
-double residual_norm(const Model& model, const SteadyState& s) {
-  const SteadyStateSystem<Diff> sys(model, s.manoeuvre);
-  const auto y = sys.pack(kinematics_of(s));
-  typename SteadyStateSystem<Diff>::template Residual<double> F;
-  if (!sys(y, F).ok()) return INFINITY;
-  return F.cwiseAbs().maxCoeff();
-}
-
-double residual_norm(const Model& model, const SteadyState& s) {
-  return model.differential() == Differential::locked ? residual_norm<LockedDifferential>(model, s)
-                                                      : residual_norm<OpenDifferential>(model, s);
-}
-
 /// The fold located independently: Newton on G(y) = [F(y); det(dF/dz)(y)] = 0
 /// with a finite-difference Jacobian of G, from a point of the curve before it.
 template <class Diff>
@@ -130,7 +115,7 @@ TEST_CASE("Every emitted point solves the steady-state equations", "[continuatio
         REQUIRE(c.points.size() > 20);
         for (const CurvePoint& p : c.points) {
           INFO(to_string(t) << " " << to_string(man.kind) << " ay = " << p.state.ay);
-          CHECK(residual_norm(model, p.state) <= 1e-10);
+          CHECK(test::residual_norm(model, p.state) <= 1e-10);
           CHECK(p.residual_norm <= 1e-10);
         }
       }

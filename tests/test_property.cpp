@@ -120,22 +120,6 @@ std::string reproducer(int index, const Vehicle& v) {
          " (as a vehicle file):\n" + vehicle_toml(v);
 }
 
-/// max |F| of the scaled steady-state equations at a reported state, found
-/// again from the state alone (as tests/test_continuation.cpp does).
-template <class Diff>
-double residual_norm(const Model& model, const SteadyState& s) {
-  const SteadyStateSystem<Diff> sys(model, s.manoeuvre);
-  const auto y = sys.pack(kinematics_of(s));
-  typename SteadyStateSystem<Diff>::template Residual<double> F;
-  if (!sys(y, F).ok()) return INFINITY;
-  return F.cwiseAbs().maxCoeff();
-}
-
-double residual_norm(const Model& model, const SteadyState& s) {
-  return model.differential() == Differential::locked ? residual_norm<LockedDifferential>(model, s)
-                                                      : residual_norm<OpenDifferential>(model, s);
-}
-
 bool finite_state(const SteadyState& s) {
   for (double x : {s.ay, s.u, s.beta, s.rho, s.delta, s.xi21, s.xi22, s.Mz2, s.alpha1, s.alpha2, s.Fx21, s.Fx22,
                    s.Fy1, s.Fy2, s.Fz11, s.Fz12, s.Fz21, s.Fz22}) {
@@ -148,7 +132,7 @@ bool finite_state(const SteadyState& s) {
 void check_state(const Model& model, const Manoeuvre& man, const SteadyState& s) {
   CAPTURE(s.ay, s.u, s.beta, s.rho, s.delta, s.xi21, s.xi22, s.Mz2);
   CHECK(finite_state(s));
-  CHECK(residual_norm(model, s) <= 1e-9);
+  CHECK(test::residual_norm(model, s) <= 1e-9);
   switch (man.kind) {
     case ManoeuvreKind::constant_speed: CHECK(s.u == man.held); break;
     case ManoeuvreKind::constant_steer: CHECK(s.delta == man.held); break;

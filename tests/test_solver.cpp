@@ -40,23 +40,6 @@ void check_jacobian(const Model& model, const Manoeuvre& man, double ay) {
   }
 }
 
-/// Re-evaluates the residual at a reported state: the answer must be a solution.
-double residual_at(const Model& model, const SteadyState& s) {
-  double norm = 0.0;
-  auto eval = [&](auto sys) {
-    auto y = sys.pack(kinematics_of(s));
-    typename decltype(sys)::template Residual<double> F;
-    REQUIRE(sys(y, F).ok());
-    norm = F.cwiseAbs().maxCoeff();
-  };
-  if (model.differential() == Differential::locked) {
-    eval(SteadyStateSystem<LockedDifferential>(model, s.manoeuvre));
-  } else {
-    eval(SteadyStateSystem<OpenDifferential>(model, s.manoeuvre));
-  }
-  return norm;
-}
-
 }  // namespace
 
 TEST_CASE("The AD Jacobian of the steady-state system matches central differences", "[solver]") {
@@ -95,7 +78,7 @@ TEST_CASE("Cold solves from the linear theory converge, and every answer solves 
         CHECK(r.summary.iterations <= 12);
         CHECK(r.summary.residual_norm <= 1e-10);
         CHECK(r.state.ay == Approx(ay).margin(1e-14));
-        CHECK(residual_at(model, r.state) <= 1e-10);
+        CHECK(test::residual_norm(model, r.state) <= 1e-10);
       }
     }
   }
