@@ -122,12 +122,12 @@ std::vector<Manoeuvre> manoeuvres(const ManoeuvreArgs& args) {
     out.push_back(Manoeuvre::constant_speed(u));
   }
   for (double d : args.steer_deg) {
-    const double max_deg = 0.5 * 180.0 / 3.14159265358979323846;
+    const double max_deg = degrees_from_radians(0.5);
     if (!std::isfinite(d) || d == 0.0 || std::abs(d) > max_deg) {
       throw Failure(kUsageError, "--steer-deg " + format_double(d) +
                                      ": expected a steer angle with 0 < |D| <= 28.6 deg (0.5 rad, the small-angle model)");
     }
-    out.push_back(Manoeuvre::constant_steer(d * 3.14159265358979323846 / 180.0));
+    out.push_back(Manoeuvre::constant_steer(radians_from_degrees(d)));
   }
   for (double r : args.radius) {
     if (!std::isfinite(r) || std::abs(r) < 2.0) {
@@ -227,7 +227,7 @@ std::string describe(const Manoeuvre& m) {
     case ManoeuvreKind::constant_speed: return "speed u = " + format_double(m.held) + " m/s";
     case ManoeuvreKind::constant_steer: {
       char buffer[64];
-      std::snprintf(buffer, sizeof buffer, "steer delta = %.6g deg", m.held * 180.0 / 3.14159265358979323846);
+      std::snprintf(buffer, sizeof buffer, "steer delta = %.6g deg", degrees_from_radians(m.held));
       return buffer;
     }
     case ManoeuvreKind::constant_radius: return "radius R = " + format_double(m.held) + " m";

@@ -27,7 +27,7 @@ int run_coeffs(const CoeffsArgs& args) {
   check_output_path_or_fail(args.output);
   const Vehicle vehicle = load_vehicle(args.model);
   const DerivedQuantities q = derive(vehicle);
-  const double deg_per_g = q.K0 * vehicle.gravity * 180.0 / 3.14159265358979323846;
+  const double deg_per_g = degrees_from_radians(q.K0 * vehicle.gravity);
   char k0_meaning[96];
   std::snprintf(k0_meaning, sizeof k0_meaning, "classical understeer gradient, eq. (33); %.3g deg/g", deg_per_g);
   const Row rows[] = {

@@ -11,7 +11,7 @@ namespace cornering::cli {
 
 namespace {
 
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
+constexpr double kDeg = radians_from_degrees(1.0);
 
 /// One figure: its manoeuvres, for one or two tyre models.
 struct Figure {

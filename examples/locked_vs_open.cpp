@@ -12,7 +12,7 @@ int main() {
   using namespace cornering;
   const Manoeuvre manoeuvre = Manoeuvre::constant_speed(20.0);  // u [m/s]
   const std::vector<double> ay = {1.0, 2.0, 4.0, 6.0, 8.0};     // [m/s^2]
-  constexpr double kDeg = 180.0 / 3.14159265358979323846;
+  constexpr double kDeg = cornering::degrees_from_radians(1.0);
   auto newton_metres = [](double x) { return std::abs(x) < 0.05 ? 0.0 : x; };  // no "-0.0" for a zero moment
 
   ModelOptions locked_options;

@@ -142,16 +142,10 @@ class Driver {
 
   /// Solve at fixed lambda from a guess: full Newton, then with a line search.
   bool solve_at(Vec& y, double lambda, int max_iterations) {
-    const Vec guess = y;
-    y[N] = lambda;
-    if (corrector(y, Vec::Unit(N), lambda, max_iterations)) return true;
-    y = guess;
-    y[N] = lambda;
-    const detail::CorrectorOutcome out = engine_.correct(y, Vec::Unit(N), lambda, max_iterations, true);
+    last_ = engine_.solve_fixed(y, lambda, max_iterations);
     ++curve_->corrector_solves;
-    curve_->corrector_iterations += out.iterations;
-    last_ = out;
-    return out.converged;
+    curve_->corrector_iterations += last_.iterations;
+    return last_.converged;
   }
 
   /// The arclength-corrected point at distance s from (y0, t0).
@@ -161,14 +155,15 @@ class Driver {
   }
 
   /// Reported point at a solved y with unit tangent t (cache must hold y).
-  CurvePoint make_point(const Vec& y, const Vec& t, PointKind kind, bool fold) {
+  CurvePoint make_point(const Vec& y, const Vec& t, PointKind kind, bool fold,
+                        const detail::CorrectorOutcome& solved) {
     const System& sys = engine_.system();
     CurvePoint p;
     engine_.evaluate(y);  // free when y is the cached point, as it is after a solve
     p.state = detail::state_at_cache(engine_);
     p.kind = kind;
-    p.iterations = last_.iterations;
-    p.residual_norm = last_.residual_norm;
+    p.iterations = solved.iterations;
+    p.residual_norm = solved.residual_norm;
     // Rates along the tangent: unpack y + eps t with a one-component dual.
     using D1 = Dual<1>;
     typename System::template Point<D1> yd;
@@ -188,8 +183,18 @@ class Driver {
     return p;
   }
 
-  void emit(const Vec& y, const Vec& t, PointKind kind, bool fold = false) {
-    curve_->points.push_back(make_point(y, t, kind, fold));
+  /// Appends the point solved at y (by the solve `solved`, the last one by default).
+  void emit(const Vec& y, const Vec& t, PointKind kind, bool fold = false,
+            const detail::CorrectorOutcome* solved = nullptr) {
+    curve_->points.push_back(make_point(y, t, kind, fold, solved ? *solved : last_));
+  }
+
+  /// The unit tangent at a solved y oriented by `previous`; `previous` itself
+  /// if the bordered matrix is singular there.
+  Vec tangent_at(const Vec& y, const Vec& previous) {
+    engine_.evaluate(y);
+    Vec t;
+    return engine_.tangent(previous, t) ? t : previous;
   }
 
   /// The bound the state at y is outside of, if any (with a message in `why`).
@@ -234,11 +239,17 @@ class Driver {
     }
     double sa = 0.0, fa = la - target, s1 = sb, f1 = lb - target;
     int side = 0;
+    bool located = false;
+    detail::CorrectorOutcome on_curve;
     for (int it = 0; it < 80; ++it) {
       const double s = f1 != fa ? (sa * f1 - s1 * fa) / (f1 - fa) : 0.5 * (sa + s1);
       if (!point_at(ya, ta, s, y)) return false;
+      on_curve = last_;
       const double f = y[N] - target;
-      if (std::abs(f) <= 1e-15 * std::max(1.0, std::abs(target))) break;
+      if (std::abs(f) <= 1e-13 * std::max(1.0, std::abs(target))) {
+        located = true;
+        break;
+      }
       if (f * f1 > 0.0) {
         s1 = s;
         f1 = f;
@@ -251,9 +262,15 @@ class Driver {
         side = 1;
       }
     }
-    // Finish at exactly the target if Newton can; else keep the located point.
+    if (!located) return false;
+    // Finish at exactly the target if Newton can; else keep the located point,
+    // a solved point within 1e-13 of it.
     Vec exact = y;
-    if (corrector(exact, Vec::Unit(N), target, opt_.corrector_max_iterations)) y = exact;
+    if (corrector(exact, Vec::Unit(N), target, opt_.corrector_max_iterations)) {
+      y = exact;
+    } else {
+      last_ = on_curve;
+    }
     engine_.evaluate(y);
     return true;
   }
@@ -397,7 +414,7 @@ class Driver {
       return;
     }
     const double lambda_end = ay_end ? *ay_end / g() : 0.0;
-    const double cos_max_turn = std::cos(opt_.max_turn_deg * 3.14159265358979323846 / 180.0);
+    const double cos_max_turn = std::cos(radians_from_degrees(opt_.max_turn_deg));
     double ds = opt_.initial_step;
     int folds = 0;
     Vec y_new, t_new, y_fold, t_fold;
@@ -420,8 +437,10 @@ class Driver {
       const Vec y_pred = y + ds * t + (0.5 * ds * ds) * kappa;
       y_new = y_pred;
       bool accepted = corrector(y_new, t, t.dot(y) + ds, opt_.corrector_max_iterations) && engine_.tangent(t, t_new);
+      const detail::CorrectorOutcome step = last_;  // this point's own solve (fold and target searches come later)
+      double turn_cos = 1.0;
       if (accepted) {
-        const double turn_cos = t_new.dot(t);
+        turn_cos = t_new.dot(t);
         const double correction = (y_new - y_pred).norm();
         accepted = turn_cos >= cos_max_turn && correction <= ds;
       }
@@ -459,17 +478,14 @@ class Driver {
       bool done = false;
       const Vec* from = &y;  // the start of the part of the step not yet emitted
       const Vec* from_t = &t;
-      double from_s = 0.0;
       if (fold) {
         const bool ascending = t[N] * dir > 0.0;
-        if (ascending) intercept_targets(y, t, y_fold, (y_fold - y).norm(), dir);
+        const double s_fold = t.dot(y_fold - y);  // the fold's arclength from y along t
+        if (ascending) intercept_targets(y, t, y_fold, s_fold, dir);
         if (ay_end && ascending && (y_fold[N] - lambda_end) * dir >= 0.0) {
           Vec y_end;
-          if (intercept(y, t, y_fold, (y_fold - y).norm(), lambda_end, y_end)) {
-            Vec t_end;
-            engine_.evaluate(y_end);
-            engine_.tangent(t, t_end);
-            emit(y_end, t_end, PointKind::end);
+          if (intercept(y, t, y_fold, s_fold, lambda_end, y_end)) {
+            emit(y_end, tangent_at(y_end, t), PointKind::end);
           }
           stop(StopReason::reached_ay_end, "reached ay = " + format_number(lambda_end * g()) + " m/s^2");
           break;
@@ -485,16 +501,12 @@ class Driver {
         }
         from = &y_fold;
         from_t = &t_fold;
-        from_s = 0.0;
       } else if (t[N] * dir > 0.0) {
         intercept_targets(y, t, y_new, ds, dir);
         if (ay_end && (y_new[N] - lambda_end) * dir >= 0.0) {
           Vec y_end;
           if (intercept(y, t, y_new, ds, lambda_end, y_end)) {
-            Vec t_end;
-            engine_.evaluate(y_end);
-            engine_.tangent(t, t_end);
-            emit(y_end, t_end, PointKind::end);
+            emit(y_end, tangent_at(y_end, t), PointKind::end);
           }
           stop(StopReason::reached_ay_end, "reached ay = " + format_number(lambda_end * g()) + " m/s^2");
           done = true;
@@ -505,11 +517,8 @@ class Driver {
       // Past a fold and back to the start ay: end exactly there.
       if (folds > 0 && t_new[N] * dir < 0.0 && (y_new[N] - lambda0) * dir <= 0.0) {
         Vec y_end;
-        if (intercept(*from, *from_t, y_new, from_s + (y_new - *from).norm(), lambda0, y_end)) {
-          Vec t_end;
-          engine_.evaluate(y_end);
-          engine_.tangent(t_new, t_end);
-          emit(y_end, t_end, PointKind::end);
+        if (intercept(*from, *from_t, y_new, from_t->dot(y_new - *from), lambda0, y_end)) {
+          emit(y_end, tangent_at(y_end, t_new), PointKind::end);
         }
         stop(StopReason::returned_to_start,
              "past the fold, ay came back to " + format_number(lambda0 * g()) + " m/s^2");
@@ -533,17 +542,15 @@ class Driver {
         break;
       }
 
-      const int iterations = last_.iterations;
-      emit(y_new, t_new, PointKind::regular);
+      emit(y_new, t_new, PointKind::regular, false, &step);
       kappa = (t_new - t) / ds;
       y = y_new;
       t = t_new;
       // Grow the step after easy convergence; keep it where the curve turns.
       const double n_max = opt_.corrector_max_iterations;
-      const double ease = std::max(0.0, (n_max - iterations) / n_max);
+      const double ease = std::max(0.0, (n_max - step.iterations) / n_max);
       ds = std::min(opt_.max_step, ds * (1.0 + ease * ease));
-      const double turn_cos = std::clamp(t_new.dot(*from_t), -1.0, 1.0);
-      if (std::acos(turn_cos) > 0.5 * opt_.max_turn_deg * 3.14159265358979323846 / 180.0) ds *= 0.7;
+      if (std::acos(std::clamp(turn_cos, -1.0, 1.0)) > 0.5 * radians_from_degrees(opt_.max_turn_deg)) ds *= 0.7;
     }
     if (targets_) {
       fail_pending_targets("the curve stopped before it: " + curve_->stop_message);

@@ -116,6 +116,21 @@ class Engine {
     return out;
   }
 
+  /// A solve at fixed lambda = ay / g from y: full Newton first, then again
+  /// from y with a line search. Counts are of both attempts.
+  CorrectorOutcome solve_fixed(Vec& y, double lambda, int max_iterations) {
+    const Vec guess = y;
+    y[N] = lambda;
+    const CorrectorOutcome first = correct(y, Vec::Unit(N), lambda, max_iterations, false);
+    if (first.converged) return first;
+    y = guess;
+    y[N] = lambda;
+    CorrectorOutcome second = correct(y, Vec::Unit(N), lambda, max_iterations, true);
+    second.iterations += first.iterations;
+    second.evaluations += first.evaluations;
+    return second;
+  }
+
   /// Residual and exact Jacobian at y into the cache (free if y is cached).
   Feasibility evaluate(const Vec& y) {
     if (cache_valid_ && std::memcmp(y.data(), cache_y_.data(), sizeof(double) * M) == 0) return cache_feasibility_;
@@ -162,8 +177,16 @@ class Engine {
     return true;
   }
 
+  /// The sign of det(dF/dz) at the cached point (0 if singular): constant
+  /// along a branch between folds, so it tells the principal branch apart.
+  int jacobian_sign() const {
+    SmallLU<N> lu;
+    if (!lu.compute(jacobian_.template leftCols<N>())) return 0;
+    const double det = lu.determinant();
+    return det > 0.0 ? 1 : (det < 0.0 ? -1 : 0);
+  }
+
   long evaluations() const { return evaluations_; }
-  const char* last_message() const { return message_; }
 
  private:
   static int system_function(N_Vector yv, N_Vector fv, void* user) {
@@ -213,11 +236,9 @@ class Engine {
     return ls;
   }
 
-  static void error_handler(int, const char*, const char*, char* msg, void* user) {
-    auto* self = static_cast<Engine*>(user);
-    std::strncpy(self->message_, msg ? msg : "", sizeof(self->message_) - 1);
-    self->message_[sizeof(self->message_) - 1] = '\0';
-  }
+  // KINSOL would print its errors to stderr; every failure is reported by the
+  // caller from the returned flag and our own residual check instead.
+  static void error_handler(int, const char*, const char*, char*, void*) {}
 
   void release() {
     if (kin_) KINFree(&kin_);
@@ -255,7 +276,6 @@ class Engine {
   Forces<double> forces_{};
   SmallLU<M> lu_;
   long evaluations_ = 0;
-  char message_[256] = {0};
 };
 
 }  // namespace cornering::detail

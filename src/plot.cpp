@@ -1,5 +1,6 @@
 #include "cornering/plot.hpp"
 
+#include "cornering/manoeuvre.hpp"
 #include "cornering/output.hpp"
 
 #include <algorithm>
@@ -25,7 +26,7 @@ namespace cornering {
 
 namespace {
 
-constexpr double kDeg = 180.0 / 3.14159265358979323846;
+constexpr double kDeg = degrees_from_radians(1.0);
 
 struct Axis {
   std::string column;

@@ -1,5 +1,6 @@
 #include "cornering/solver.hpp"
 
+#include "cornering/continuation.hpp"
 #include "cornering/linear_theory.hpp"
 #include "engine.hpp"
 #include "solver_detail.hpp"
@@ -88,21 +89,10 @@ SolveResult solve_from(detail::Engine<Diff>& engine, double ay, const Kinematics
     return result;
   }
 
-  const double lambda = ay / system.gravity();
-  const Vec border = Vec::Unit(Engine::N);
-  const int max_iterations = engine.options().max_iterations;
   Vec y = system.pack(guess);
-  y[Engine::N] = lambda;
-  detail::CorrectorOutcome out = engine.correct(y, border, lambda, max_iterations, false);
+  const detail::CorrectorOutcome out = engine.solve_fixed(y, ay / system.gravity(), engine.options().max_iterations);
   s.iterations = out.iterations;
   s.residual_evaluations = out.evaluations;
-  if (!out.converged) {  // full Newton failed from this guess: try again with a line search
-    y = system.pack(guess);
-    y[Engine::N] = lambda;
-    out = engine.correct(y, border, lambda, max_iterations, true);
-    s.iterations += out.iterations;
-    s.residual_evaluations += out.evaluations;
-  }
   s.kinsol_flag = out.flag;
   s.residual_norm = out.residual_norm;
   s.feasibility = out.feasibility;
@@ -119,8 +109,28 @@ SolveResult solve_from(detail::Engine<Diff>& engine, double ay, const Kinematics
 
 }  // namespace
 
+namespace {
+
+/// Why a converged state is outside what the model describes (small angles,
+/// |beta|, |delta| <= 0.5 rad; |xi| <= 0.5), or nothing. Newton can converge
+/// to such roots of the equations (a steer angle of -17 rad at R = 6 m).
+std::optional<std::string> outside_model_range(const SteadyState& s) {
+  const ContinuationOptions bounds;
+  auto say = [](const char* what, double value, double bound) {
+    return std::string(what) + " = " + detail::format_number(value) + " is beyond the model's range (" +
+           detail::format_number(bound) + ")";
+  };
+  if (std::abs(s.beta) > bounds.max_abs_beta) return say("|beta|", std::abs(s.beta), bounds.max_abs_beta);
+  if (std::abs(s.delta) > bounds.max_abs_delta) return say("|delta|", std::abs(s.delta), bounds.max_abs_delta);
+  const double xi = std::max(std::abs(s.xi21), std::abs(s.xi22));
+  if (xi > bounds.max_abs_xi) return say("|xi|", xi, bounds.max_abs_xi);
+  return std::nullopt;
+}
+
+}  // namespace
+
 struct SteadyStateSolver::Impl {
-  Impl(Model m, const Manoeuvre& man, const SolverOptions& o) : model(std::move(m)), manoeuvre(man) {
+  Impl(Model m, const Manoeuvre& man, const SolverOptions& o) : model(std::move(m)), manoeuvre(man), options(o) {
     if (model.differential() == Differential::locked) {
       locked = std::make_unique<detail::Engine<LockedDifferential>>(model, man, o);
     } else {
@@ -131,10 +141,35 @@ struct SteadyStateSolver::Impl {
   auto visit(F&& f) {
     return locked ? f(*locked) : f(*open);
   }
+
+  /// The sign of det(dF/dz) on the principal branch, from the state at ay = 0
+  /// (0 when that cannot be solved).
+  int principal_sign() {
+    if (!principal) {
+      principal = visit([&](auto& e) {
+        const SolveResult r = solve_from(e, 0.0, linear_estimate(model, manoeuvre, 0.0));
+        return r.summary.converged() ? e.jacobian_sign() : 0;
+      });
+    }
+    return *principal;
+  }
+
+  CurveTracer& tracer() {
+    if (!branch_tracer) {
+      ContinuationOptions o;
+      o.solver = options;
+      branch_tracer = std::make_unique<CurveTracer>(model, o);
+    }
+    return *branch_tracer;
+  }
+
   Model model;
   Manoeuvre manoeuvre;
+  SolverOptions options;
   std::unique_ptr<detail::Engine<LockedDifferential>> locked;
   std::unique_ptr<detail::Engine<OpenDifferential>> open;
+  std::optional<int> principal;
+  std::unique_ptr<CurveTracer> branch_tracer;
 };
 
 SteadyStateSolver::SteadyStateSolver(Model model, const Manoeuvre& manoeuvre, const SolverOptions& options) {
@@ -150,13 +185,37 @@ SolveResult SteadyStateSolver::solve(double ay) {
   if (check(impl_->manoeuvre) || check_ay(impl_->manoeuvre, ay)) {
     return impl_->visit([&](auto& e) { return solve_from(e, ay, Kinematics<double>{}); });
   }
+  // Newton from the linear theory; kept only if it lies in the model's range
+  // and on the principal branch (the sign of det(dF/dz) of the state at ay = 0).
   const Kinematics<double> guess = linear_estimate(impl_->model, impl_->manoeuvre, ay);
-  return impl_->visit([&](auto& e) { return solve_from(e, ay, guess); });
+  int sign = 0;
+  SolveResult cold = impl_->visit([&](auto& e) {
+    SolveResult r = solve_from(e, ay, guess);
+    if (r.summary.converged()) sign = e.jacobian_sign();
+    return r;
+  });
+  if (cold.summary.converged() && !outside_model_range(cold.state) && sign != 0 &&
+      sign == impl_->principal_sign()) {
+    return cold;
+  }
+  // Otherwise follow the principal branch from ay = 0 to ay.
+  SolveResult on_branch = impl_->tracer().solve_on_branch(impl_->manoeuvre, {ay}).front();
+  on_branch.summary.iterations += cold.summary.iterations;
+  on_branch.summary.residual_evaluations += cold.summary.residual_evaluations;
+  return on_branch;
 }
 
 SolveResult SteadyStateSolver::solve(double ay, const SteadyState& initial_guess) {
   Kinematics<double> guess = kinematics_of(initial_guess);
-  return impl_->visit([&](auto& e) { return solve_from(e, ay, guess); });
+  SolveResult r = impl_->visit([&](auto& e) { return solve_from(e, ay, guess); });
+  if (r.summary.converged()) {
+    if (const auto why = outside_model_range(r.state)) {
+      r.summary.status = SolveStatus::not_converged;
+      r.summary.message = "at ay = " + detail::format_number(ay) + " m/s^2: Newton converged to a root outside "
+                          "the model's range: " + *why;
+    }
+  }
+  return r;
 }
 
 const Model& SteadyStateSolver::model() const { return impl_->model; }
@@ -164,6 +223,7 @@ const Manoeuvre& SteadyStateSolver::manoeuvre() const { return impl_->manoeuvre;
 
 void SteadyStateSolver::set_manoeuvre(const Manoeuvre& manoeuvre) {
   impl_->manoeuvre = manoeuvre;
+  impl_->principal.reset();
   impl_->visit([&](auto& e) {
     e.set_manoeuvre(manoeuvre);
     return 0;

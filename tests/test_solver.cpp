@@ -165,3 +165,38 @@ TEST_CASE("A solver reused across many solves gives the answers of fresh ones", 
   SteadyStateSolver fresh(model, Manoeuvre::constant_radius(40.0));
   CHECK(reused.solve(4.0).state.delta == fresh.solve(4.0).state.delta);
 }
+
+TEST_CASE("Cold solves answer on the principal branch, within the model's range, or say why not", "[solver]") {
+  // Newton from the linear theory can converge to roots with steer angles of
+  // -17 rad at small radii, or to the branch past the fold; the solver must
+  // give the state that solve_on_branch finds by following the curve from ay = 0.
+  for (Differential d : {Differential::locked, Differential::open}) {
+    ModelOptions o;
+    o.differential = d;
+    const Model model(car(), o);
+    CurveTracer tracer(model);
+    std::vector<Manoeuvre> mans;
+    for (double u : {3.0, 5.0, 10.0, 40.0, 60.0}) mans.push_back(Manoeuvre::constant_speed(u));
+    for (double R : {6.0, 8.0, 10.0, 30.0, 500.0}) mans.push_back(Manoeuvre::constant_radius(R));
+    for (double deg : {1.0, 8.0, 25.0}) mans.push_back(Manoeuvre::constant_steer(deg * M_PI / 180.0));
+    std::vector<double> ays;
+    for (double a = 0.0; a <= 8.8; a += 0.4) ays.push_back(a);
+    for (const Manoeuvre& man : mans) {
+      const std::vector<SolveResult> branch = tracer.solve_on_branch(man, ays);
+      SteadyStateSolver solver(model, man);
+      for (std::size_t i = 0; i < ays.size(); ++i) {
+        const SolveResult cold = solver.solve(ays[i]);
+        INFO(to_string(man.kind) << " " << man.held << ", ay = " << ays[i] << ": " << cold.summary.message);
+        REQUIRE(cold.summary.converged() == branch[i].summary.converged());
+        if (!cold.summary.converged()) {
+          CHECK_FALSE(cold.summary.message.empty());
+          continue;
+        }
+        CHECK(std::abs(cold.state.delta) <= 0.5);
+        CHECK(std::abs(cold.state.beta) <= 0.5);
+        CHECK(std::abs(cold.state.delta - branch[i].state.delta) < 1e-8);
+        CHECK(std::abs(cold.state.beta - branch[i].state.beta) < 1e-8);
+      }
+    }
+  }
+}

@@ -13,6 +13,12 @@
 
 namespace cornering {
 
+inline constexpr double kPi = 3.14159265358979323846;
+/// Degrees to radians, for values a person typed (--steer-deg).
+constexpr double radians_from_degrees(double deg) { return deg * kPi / 180.0; }
+/// Radians to degrees, for values a person reads.
+constexpr double degrees_from_radians(double rad) { return rad * 180.0 / kPi; }
+
 /// Which quantity a manoeuvre holds.
 enum class ManoeuvreKind {
   constant_speed,   ///< u held; rho = ay / u^2

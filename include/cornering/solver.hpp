@@ -59,7 +59,7 @@ struct SolveResult {
 std::string describe(const Feasibility& f);
 
 /// Steady states of one manoeuvre. Owns its KINSOL memory: create one per
-/// thread and reuse it; solve() does not allocate once warmed up.
+/// thread and reuse it; the warm solve does not allocate once warmed up.
 class SteadyStateSolver {
  public:
   SteadyStateSolver(Model model, const Manoeuvre& manoeuvre, const SolverOptions& options = {});
@@ -67,10 +67,15 @@ class SteadyStateSolver {
   SteadyStateSolver(SteadyStateSolver&&) noexcept;
   SteadyStateSolver& operator=(SteadyStateSolver&&) noexcept;
 
-  /// Cold solve at lateral acceleration ay [m/s^2] from the linear-theory
-  /// estimate (MODEL.md section 6); full Newton first, line search if needed.
+  /// The steady state at lateral acceleration ay [m/s^2] on the principal
+  /// branch (the one reached from ay = 0 before the first fold). Newton starts
+  /// cold from the linear theory (MODEL.md section 6), full Newton first, a
+  /// line search if needed; an answer outside the model's range (|beta|,
+  /// |delta|, |xi| <= 0.5) or on another branch (another sign of
+  /// det(dF/dz)) is replaced by following the branch from ay = 0.
   SolveResult solve(double ay);
-  /// Warm solve from a nearby state.
+  /// Warm solve from a nearby state: Newton only, no branch check (the guess
+  /// chooses the root), still refusing a root outside the model's range.
   SolveResult solve(double ay, const SteadyState& initial_guess);
 
   const Model& model() const;
