@@ -394,11 +394,22 @@ class Driver {
     // Start: a cold solve from the linear theory.
     const double lambda0 = ay0 / g();
     Vec y = sys.pack(linear_estimate(sys.model(), man, ay0));
+    // (Built only on failure: the normal path allocates nothing per curve but its stop message.)
+    auto start = [&] { return "the curve starts at ay = " + format_number(ay0) + " m/s^2, "; };
     if (!solve_at(y, lambda0, opt_.solver.max_iterations)) {
-      stop(StopReason::start_failed,
-           detail::failure_message(last_, ay0, opt_.solver.residual_tolerance) + drag_hint(sys.unpack(y)));
+      stop(StopReason::start_failed, start() + "where no steady state was found: " +
+                                         detail::failure_reason(last_, opt_.solver.residual_tolerance) +
+                                         drag_hint(sys.unpack(y)));
       fail_pending_targets(curve_->stop_message);
       return;
+    }
+    {
+      std::string why;
+      if (bound_violated(y, why)) {  // the model's small-angle range is exceeded from the start
+        stop(StopReason::start_failed, start() + "where the steady state lies outside the model's range: " + why);
+        fail_pending_targets(curve_->stop_message);
+        return;
+      }
     }
     Vec t;
     if (!engine_.tangent(Vec::Unit(N), t)) {

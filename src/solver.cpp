@@ -60,11 +60,14 @@ std::string kinsol_flag_name(int flag) {
   return s;
 }
 
-std::string failure_message(const CorrectorOutcome& out, double ay, double tolerance) {
-  const std::string where = "at ay = " + format_number(ay) + " m/s^2: ";
-  if (!out.feasibility.ok()) return where + describe(out.feasibility);
-  return where + "Newton did not converge (KINSOL " + kinsol_flag_name(out.flag) + ", scaled residual " +
+std::string failure_reason(const CorrectorOutcome& out, double tolerance) {
+  if (!out.feasibility.ok()) return describe(out.feasibility);
+  return "Newton did not converge (KINSOL " + kinsol_flag_name(out.flag) + ", scaled residual " +
          format_number(out.residual_norm) + " > tolerance " + format_number(tolerance) + ")";
+}
+
+std::string failure_message(const CorrectorOutcome& out, double ay, double tolerance) {
+  return "at ay = " + format_number(ay) + " m/s^2: " + failure_reason(out, tolerance);
 }
 
 }  // namespace detail

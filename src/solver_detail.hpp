@@ -12,7 +12,9 @@ namespace cornering::detail {
 
 std::string format_number(double x);
 std::string kinsol_flag_name(int flag);
-/// "at ay = ... m/s^2: <why the corrector failed>"
+/// Why the corrector failed: a physical limit, or KINSOL's flag and the residual.
+std::string failure_reason(const CorrectorOutcome& out, double tolerance);
+/// "at ay = ... m/s^2: <failure_reason>"
 std::string failure_message(const CorrectorOutcome& out, double ay, double tolerance);
 
 /// The reported state at a solved point y of a system.

@@ -315,16 +315,48 @@ TEST_CASE("Stability: the classical critical speed of an oversteering open-diffe
   }
 }
 
-TEST_CASE("Stability changes only where det(dF/dz) of the held-input system vanishes", "[stability]") {
-  // Along the constant-speed curve with the locked differential, the verdict
-  // flips once, near the fold, and stays lost on the branch past it.
-  const Model model(car());
-  const Curve c = trace_curve(model, Manoeuvre::constant_speed(20.0));
-  const std::size_t f = fold_index(c);
-  CHECK(c.points[0].state.stable);
-  int flips = 0;
-  for (std::size_t i = 1; i < c.points.size(); ++i) flips += c.points[i].state.stable != c.points[i - 1].state.stable;
-  CHECK(flips == 1);
-  CHECK_FALSE(c.points.back().state.stable);
-  CHECK(c.points[f - 3].state.stable);
+TEST_CASE("The stability verdict flips only where the reduced trace or determinant changes sign", "[stability]") {
+  // stable = (trace < 0 and det > 0) of the reduced 2x2 matrix (stability.hpp):
+  // every flip along a curve must sit between points where one of the two
+  // changes sign, and nowhere else may the verdict change.
+  struct Case {
+    Differential differential;
+    Manoeuvre manoeuvre;
+  };
+  for (const Case& k : {Case{Differential::locked, Manoeuvre::constant_speed(20.0)},
+                        Case{Differential::locked, Manoeuvre::constant_steer(2.0 * M_PI / 180.0)},
+                        Case{Differential::open, Manoeuvre::constant_speed(20.0)},
+                        Case{Differential::locked, Manoeuvre::constant_radius(35.0)}}) {
+    const Model model = model_with(TyreModel::magic_formula, k.differential);
+    const Curve c = trace_curve(model, k.manoeuvre);
+    INFO(to_string(k.manoeuvre.kind) << " " << k.manoeuvre.held);
+    CHECK(c.points.front().state.stable);
+    CHECK_FALSE(c.points.back().state.stable);
+    int flips = 0;
+    StabilityVerdict previous = lateral_stability(model, kinematics_of(c.points[0].state));
+    for (std::size_t i = 1; i < c.points.size(); ++i) {
+      const StabilityVerdict v = lateral_stability(model, kinematics_of(c.points[i].state));
+      CHECK(v.stable == c.points[i].state.stable);
+      CHECK(v.stable == (v.trace < 0.0 && v.determinant > 0.0));
+      if (v.stable != previous.stable) {
+        ++flips;
+        CHECK((v.trace * previous.trace <= 0.0 || v.determinant * previous.determinant <= 0.0));
+      }
+      previous = v;
+    }
+    CHECK(flips == 1);
+  }
+  // Where it flips depends on the manoeuvre: at 20 m/s the locked car loses
+  // stability at its fold; at a constant 2 deg of steer, before it.
+  const Model locked(car());
+  auto first_unstable_ay = [](const Curve& c) {
+    for (const CurvePoint& p : c.points) {
+      if (!p.state.stable) return p.state.ay;
+    }
+    return std::numeric_limits<double>::infinity();
+  };
+  const Curve speed = trace_curve(locked, Manoeuvre::constant_speed(20.0));
+  CHECK(first_unstable_ay(speed) == Approx(speed.fold_ay().front()).epsilon(1e-3));
+  const Curve steer = trace_curve(locked, Manoeuvre::constant_steer(2.0 * M_PI / 180.0));
+  CHECK(first_unstable_ay(steer) < steer.fold_ay().front() - 0.05);
 }

@@ -173,7 +173,8 @@ void check_curve(const Model& model, const Curve& c, CurveStats& stats) {
   CHECK_FALSE(c.stop_message.empty());
   if (!c.complete()) {
     ++stats.incomplete;
-    CHECK(c.stop != StopReason::reached_ay_end);
+    // A curve cut short says at which ay (all but the point budget, which says its size).
+    if (c.stop != StopReason::point_budget) CHECK(c.stop_message.find("ay = ") != std::string::npos);
   }
   if (c.points.empty()) {
     CHECK((c.stop == StopReason::start_failed || c.stop == StopReason::invalid_request));
@@ -274,10 +275,11 @@ TEST_CASE("random vehicles: constant-radius curves are bounded, verified and exp
 TEST_CASE("extreme but legal requests either solve or fail clearly", "[property]") {
   const Vehicle car = reference_vehicle();
   const double deg = M_PI / 180.0;
-  // Whether a steady state exists at ay = 0 (a straight line, or u = 0 on a
-  // circle): above about 121 m/s the drag of the bundled car needs more
-  // traction than its rear tyres can give, and on a 2 m circle the locked
-  // rear wheels scrub with a spin difference of t2/(2R) = 0.36.
+  // Whether a steady state in the model's range exists at ay = 0 (a straight
+  // line, or u = 0 on a circle): above about 121 m/s the drag of the bundled
+  // car needs more traction than its rear tyres can give; on circles of 5 m
+  // (locked: |delta| = 0.54 rad) and 2 m (open: |beta| = 0.67 rad; locked: no
+  // solution from the linear guess) the state leaves the small-angle range.
   struct Extreme {
     Manoeuvre manoeuvre;
     bool starts_locked;
@@ -287,8 +289,8 @@ TEST_CASE("extreme but legal requests either solve or fail clearly", "[property]
       {Manoeuvre::constant_speed(1e-3), true, true},       {Manoeuvre::constant_speed(0.1), true, true},
       {Manoeuvre::constant_speed(1.0), true, true},        {Manoeuvre::constant_speed(100.0), true, true},
       {Manoeuvre::constant_speed(150.0), false, false},    {Manoeuvre::constant_speed(400.0), false, false},
-      {Manoeuvre::constant_radius(2.0), false, true},      {Manoeuvre::constant_radius(5.0), true, true},
-      {Manoeuvre::constant_radius(-5.0), true, true},      {Manoeuvre::constant_radius(5000.0), true, true},
+      {Manoeuvre::constant_radius(2.0), false, false},     {Manoeuvre::constant_radius(5.0), false, true},
+      {Manoeuvre::constant_radius(-5.0), false, true},     {Manoeuvre::constant_radius(5000.0), true, true},
       {Manoeuvre::constant_radius(-5000.0), true, true},   {Manoeuvre::constant_radius(1e6), true, true},
       {Manoeuvre::constant_steer(0.1 * deg), true, true},  {Manoeuvre::constant_steer(-0.1 * deg), true, true},
       {Manoeuvre::constant_steer(15.0 * deg), true, true}, {Manoeuvre::constant_steer(-15.0 * deg), true, true},
