@@ -27,9 +27,17 @@ void install_signal_handlers() {
   sigaction(SIGTERM, &action, nullptr);
 }
 
-void add_model_options(CLI::App& app, ModelArgs& args) {
+void add_vehicle_options(CLI::App& app, ModelArgs& args) {
   app.add_option("--vehicle", args.vehicle, "Vehicle file (TOML); default: the built-in compact_rwd.toml")
       ->type_name("FILE");
+  app.add_option("--set", args.set, "Override a vehicle-file key, e.g. rear_axle.roll_stiffness=30000 (repeatable)")
+      ->type_name("KEY=VALUE")
+      ->take_all()
+      ->allow_extra_args(false);
+}
+
+void add_model_options(CLI::App& app, ModelArgs& args) {
+  add_vehicle_options(app, args);
   app.add_option("--tyre", args.tyre, std::string("Tyre model: ") + kTyreNames)
       ->check(CLI::IsMember({"magic-formula", "linear", "linear-first-order"}))
       ->default_str("magic-formula")
@@ -40,10 +48,6 @@ void add_model_options(CLI::App& app, ModelArgs& args) {
   app.add_flag("--no-mz2-load-coupling", args.no_mz2_load_coupling,
                "Drop the Mz2 terms of the load transfer, eq. (16) (the paper's simpler model)")
       ->disable_flag_override();
-  app.add_option("--set", args.set, "Override a vehicle-file key, e.g. rear_axle.roll_stiffness=30000 (repeatable)")
-      ->type_name("KEY=VALUE")
-      ->take_all()
-      ->allow_extra_args(false);
 }
 
 std::vector<KeyOverride> parse_overrides(const std::vector<std::string>& items, const char* option) {
@@ -214,7 +218,8 @@ Study make_study(const ModelArgs& model, const StudyArgs& args) {
   for (const Variant& variant : s.variants) {
     if (interrupt_flag().load()) throw Failure(kInterrupted, "interrupted while reading the variants; nothing was solved");
     try {
-      s.vehicles.push_back(variant.overrides.empty() ? base : apply_overrides(base, variant.overrides, source));
+      s.vehicles.push_back(variant.overrides.empty() ? base
+                                                     : apply_overrides(base, variant.overrides, source, "--vary"));
     } catch (const VehicleFileError& e) {
       throw Failure(kVehicleError, e.what());
     }
@@ -260,12 +265,18 @@ void Progress::step() {
 namespace cornering::cli {
 std::string read_text_file(const std::string& path) {
   std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) throw Failure(kUsageError, path + ": is a directory, not a file");
+  if (std::filesystem::is_directory(path, ec)) throw Failure(kIoError, "cannot read " + path + ": it is a directory");
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw Failure(kUsageError, "cannot read " + path + ": " + std::strerror(errno));
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
+  if (!in) throw Failure(kIoError, "cannot read " + path + ": " + std::strerror(errno));
+  constexpr std::size_t kMaxBytes = std::size_t{1} << 30;  // 1 GiB: /dev/zero must not exhaust the memory
+  std::string text;
+  char chunk[1 << 16];
+  while (in.read(chunk, sizeof chunk) || in.gcount() > 0) {
+    text.append(chunk, static_cast<std::size_t>(in.gcount()));
+    if (text.size() > kMaxBytes) throw Failure(kIoError, "cannot read " + path + ": it is larger than 1 GiB");
+  }
+  if (in.bad()) throw Failure(kIoError, "cannot read " + path);
+  return text;
 }
 }  // namespace cornering::cli
 

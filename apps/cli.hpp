@@ -43,6 +43,8 @@ struct ModelArgs {
   std::vector<std::string> set;  // KEY=VALUE
 };
 
+/// --vehicle and --set only (coeffs); add_model_options adds the model choices too.
+void add_vehicle_options(CLI::App& app, ModelArgs& args);
 void add_model_options(CLI::App& app, ModelArgs& args);
 /// The vehicle with every --set applied (throws Failure).
 Vehicle load_vehicle(const ModelArgs& args, const std::vector<KeyOverride>& extra = {});

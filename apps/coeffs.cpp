@@ -71,9 +71,7 @@ int run_coeffs(const CoeffsArgs& args) {
 Command add_coeffs(CLI::App& app) {
   auto args = std::make_shared<CoeffsArgs>();
   CLI::App* sub = app.add_subcommand("coeffs", "Derived quantities of the linear theory: K0, G, F, C1, C2, ...");
-  sub->add_option("--vehicle", args->model.vehicle, "Vehicle file (TOML); default: the built-in compact_rwd.toml")
-      ->type_name("FILE");
-  sub->add_option("--set", args->model.set, "Override a vehicle-file key (repeatable)")->type_name("KEY=VALUE");
+  add_vehicle_options(*sub, args->model);
   sub->add_option("-o,--output", args->output, "Output file; - for standard output")->default_str("-")->type_name("FILE");
   sub->add_option("--format", args->format,
                   "text: a table with units and meanings; csv: a header of names and one row of values; json: "

@@ -11,7 +11,8 @@ int main(int argc, char** argv) {
 
   // Name a mistyped command: CLI11 alone would only say one is required.
   if (argc > 1 && argv[1][0] != '-' && !commands.count(argv[1])) {
-    std::cerr << "cornering: unknown command \"" << argv[1] << "\"; the commands are " << command_list()
+    std::cerr << "cornering: unknown command \"" << cornering::printable_line(argv[1]) << "\"; the commands are "
+              << command_list()
               << ". Run with --help for usage.\n";
     return kUsageError;
   }
@@ -24,7 +25,7 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::cerr << "cornering: " << e.what() << "\nRun with --help for usage.\n";
+    std::cerr << "cornering: " << cornering::printable_line(e.what()) << "\nRun with --help for usage.\n";
     return kUsageError;
   }
 
@@ -36,10 +37,10 @@ int main(int argc, char** argv) {
     install_signal_handlers();
     for (CLI::App* sub : app.get_subcommands()) return commands.at(sub->get_name())();
   } catch (const Failure& f) {
-    std::cerr << "cornering: " << f.what() << "\n";
+    std::cerr << "cornering: " << cornering::printable_line(f.what()) << "\n";
     return f.code();
   } catch (const std::exception& e) {
-    std::cerr << "cornering: internal error: " << e.what() << "\n";
+    std::cerr << "cornering: internal error: " << cornering::printable_line(e.what()) << "\n";
     return kInternalError;
   }
   return kInternalError;

@@ -1,6 +1,8 @@
 // Vehicle files (TOML, toml++): a schema of every key, its type, unit and range.
 #include "cornering/vehicle_file.hpp"
 
+#include "cornering/output.hpp"
+
 #include <toml++/toml.h>
 
 #include <algorithm>
@@ -19,42 +21,12 @@
 
 namespace cornering {
 
-namespace {
-
-/// The message as one printable line: control characters from the input (a
-/// newline or an escape sequence in a value, echoed by toml++ or by us) are
-/// written as \n, \t, \r or \xHH.
-std::string one_line(const std::string& text) {
-  std::string out;
-  out.reserve(text.size());
-  for (const char c : text) {
-    const auto u = static_cast<unsigned char>(c);
-    if (u >= 0x20 && u != 0x7F) {
-      out += c;
-    } else if (c == '\n') {
-      out += "\\n";
-    } else if (c == '\t') {
-      out += "\\t";
-    } else if (c == '\r') {
-      out += "\\r";
-    } else {
-      static const char hex[] = "0123456789abcdef";
-      out += "\\x";
-      out += hex[u >> 4];
-      out += hex[u & 0xF];
-    }
-  }
-  return out;
-}
-
-}  // namespace
-
 VehicleFileError::VehicleFileError(std::string file, std::string key, const std::string& message, int line,
                                    int column)
     : std::runtime_error([&] {
         std::string where = file;
         if (line > 0) where += ":" + std::to_string(line) + (column > 0 ? ":" + std::to_string(column) : "");
-        return one_line(where + ": " + (key.empty() ? "" : key + ": ") + message);
+        return printable_line(where + ": " + (key.empty() ? "" : key + ": ") + message);
       }()),
       file_(std::move(file)),
       key_(std::move(key)),
@@ -245,7 +217,7 @@ using LineMap = std::map<std::string, std::pair<int, int>>;
     if (it != lines->end()) std::tie(line, column) = it->second;
   }
   if (line < 0) {  // the value came from an override, not from the file
-    text += " (the value given by --set)";
+    text += " (the value given on the command line)";
     line = column = 0;
   }
   throw VehicleFileError(source, key, text, line, column);
@@ -374,8 +346,8 @@ void check_derived(const Vehicle& v, const std::string& source) {
 /// string keys (quotes optional).
 /// The number an override gives a numeric key: strict decimal (no leading
 /// spaces, no hexadecimal, nothing left over) and within the key's range.
-double override_number(const KeySpec& spec, const KeyOverride& o) {
-  const std::string source = "--set " + o.first + "=" + o.second;
+double override_number(const KeySpec& spec, const KeyOverride& o, const char* option = "--set") {
+  const std::string source = std::string(option) + " " + o.first + "=" + o.second;
   double x = 0.0;
   const char* begin = o.second.data();
   const char* end = begin + o.second.size();
@@ -394,9 +366,11 @@ std::string override_text(const KeyOverride& o) {
   return t.size() >= 2 && t.front() == '"' && t.back() == '"' ? t.substr(1, t.size() - 2) : t;
 }
 
-const KeySpec& override_spec(const KeyOverride& o) {
+const KeySpec& override_spec(const KeyOverride& o, const char* option = "--set") {
   const KeySpec* spec = find_spec(o.first);
-  if (!spec) throw VehicleFileError("--set " + o.first + "=" + o.second, o.first, unknown_key_message(o.first));
+  if (!spec) {
+    throw VehicleFileError(std::string(option) + " " + o.first + "=" + o.second, o.first, unknown_key_message(o.first));
+  }
   return *spec;
 }
 
@@ -501,24 +475,32 @@ Vehicle read_vehicle_file(const std::string& path, const std::vector<KeyOverride
   if (std::filesystem::is_directory(path, ec)) throw VehicleFileError(path, "", "is a directory, not a vehicle file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw VehicleFileError(path, "", std::string("cannot open the vehicle file: ") + std::strerror(errno));
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
+  // A vehicle file is a few kB; read at most 1 MiB, so /dev/zero or a wrong
+  // path to a huge file is an error, not an exhausted memory.
+  constexpr std::size_t kMaxBytes = 1 << 20;
+  std::string text;
+  char chunk[1 << 16];
+  while (in.read(chunk, sizeof chunk) || in.gcount() > 0) {
+    text.append(chunk, static_cast<std::size_t>(in.gcount()));
+    if (text.size() > kMaxBytes) throw VehicleFileError(path, "", "is larger than 1 MiB: not a vehicle file");
+  }
   if (in.bad()) throw VehicleFileError(path, "", "cannot read the vehicle file");
-  return parse_vehicle(buffer.str(), path, overrides);
+  return parse_vehicle(text, path, overrides);
 }
 
 void validate(const Vehicle& vehicle, const std::string& source) { validate_impl(vehicle, source, nullptr); }
 
-Vehicle apply_overrides(const Vehicle& base, const std::vector<KeyOverride>& overrides, const std::string& source) {
+Vehicle apply_overrides(const Vehicle& base, const std::vector<KeyOverride>& overrides, const std::string& source,
+                        const char* option) {
   Vehicle v = base;
   LineMap lines;
   for (const KeyOverride& o : overrides) {
-    const KeySpec& spec = override_spec(o);
-    lines[spec.key] = {-1, -1};  // messages then say the value came from --set
+    const KeySpec& spec = override_spec(o, option);
+    lines[spec.key] = {-1, -1};  // messages then say the value came from the command line
     if (spec.kind == Kind::text) {
       assign_text(v, spec, override_text(o), source, &lines);
     } else {
-      *spec.field(v) = override_number(spec, o);
+      *spec.field(v) = override_number(spec, o, option);
     }
   }
   validate_impl(v, source, &lines);

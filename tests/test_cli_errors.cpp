@@ -96,6 +96,7 @@ TEST_CASE("bad invocations exit with their code and say what is wrong", "[cli_er
       // Usage: the command line itself.
       {{}, 2, {"missing command", "--help"}},
       {{"bogus"}, 2, {"unknown command \"bogus\"", "--help"}},
+      {{"bogus\x1b[2J\nx"}, 2, {"unknown command \"bogus\\x1b[2J\\nx\"", "--help"}},  // one line, no escape
       {{s, "--bogus", "1", "--speed", "20", "--ay", "4"}, 2, {"--bogus", "not expected"}},
       {{"coeffs", "--speed", "20"}, 2, {"--speed", "not expected"}},
       {{s, "--ay", "4"}, 2, {"give exactly one of --speed, --steer-deg, --radius"}},

@@ -144,11 +144,11 @@ TEST_CASE("Bad --vary, --set and --jobs are usage errors naming the option", "[s
     CHECK(r.out.empty());
     for (const std::string& p : phrases) CHECK(r.err.find(p) != std::string::npos);
   }
-  // A value out of range is a vehicle error (exit 3) naming the key and --set.
+  // A value out of range is a vehicle error (exit 3) naming the key and --vary.
   const test::CliResult r = test::run_cli({"sweep", "--speed", "20", "--vary", "body.mass=-100:1000:3"});
   CHECK(r.exit_code == 3);
   CHECK(r.err.find("body.mass") != std::string::npos);
-  CHECK(r.err.find("--set body.mass=-100") != std::string::npos);
+  CHECK(r.err.find("--vary body.mass=-100") != std::string::npos);
 }
 
 TEST_CASE("sweep rows agree with solve at the same ay", "[study][cli][continuation]") {

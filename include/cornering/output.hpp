@@ -42,6 +42,11 @@ class OutputFile {
   bool committed_ = false;
 };
 
+/// `text` as one printable line: control characters (a newline or an escape
+/// sequence a user typed) are written as \n, \t, \r or \xHH, so a message
+/// that quotes input stays one line and cannot drive the terminal.
+std::string printable_line(std::string_view text);
+
 /// Checks early that `path` can be written (its folder exists and is
 /// writable), so a long computation does not end in an I/O error. Throws
 /// OutputError. "-" always passes.

@@ -53,8 +53,10 @@ std::string_view reference_vehicle_toml();
 
 /// A valid vehicle with --set style overrides applied, checked exactly as
 /// parse_vehicle(text, source, overrides) checks them, without reparsing any
-/// TOML (a parameter study makes thousands). Throws VehicleFileError.
-Vehicle apply_overrides(const Vehicle& base, const std::vector<KeyOverride>& overrides, const std::string& source);
+/// TOML (a parameter study makes thousands). `option` names where the values
+/// came from in messages ("--set", "--vary"). Throws VehicleFileError.
+Vehicle apply_overrides(const Vehicle& base, const std::vector<KeyOverride>& overrides, const std::string& source,
+                        const char* option = "--set");
 
 /// Checks the physical ranges of a vehicle built in code; throws
 /// VehicleFileError with `source` as the file name.
