@@ -42,7 +42,13 @@ int run_sweep_curves(const ModelArgs& model_args, const std::vector<Manoeuvre>& 
   if (ay_max && !std::isfinite(*ay_max)) throw Failure(kUsageError, "--ay-max must be a finite number");
   const Study study = make_study(model_args, study_args);
   check_output_path_or_fail(output);
-  if (!plot.empty()) check_output_path_or_fail(plot);
+  if (!plot.empty()) {
+    try {
+      check_plot_output(plot);
+    } catch (const PlotError& e) {
+      throw Failure(e.kind() == PlotError::Kind::bad_input ? kUsageError : kIoError, e.what());
+    }
+  }
 
   const std::size_t n = study.variants.size();
   // Each variant is traced and formatted by a worker; the calling thread only

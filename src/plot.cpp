@@ -130,11 +130,21 @@ int run_gnuplot(const std::string& script, const std::string& log) {
 
 }  // namespace
 
-void plot_curves(const std::string& csv_text, const std::string& output, const PlotOptions& options) {
+void check_plot_output(const std::string& output) {
   const std::string ext = lower_extension(output);
   if (ext != ".png" && ext != ".svg") {
     throw PlotError(PlotError::Kind::bad_input, output + ": the picture must be a .png or .svg file");
   }
+  try {
+    check_output_path(output);
+  } catch (const OutputError& e) {
+    throw PlotError(PlotError::Kind::io, e.what());
+  }
+}
+
+void plot_curves(const std::string& csv_text, const std::string& output, const PlotOptions& options) {
+  check_plot_output(output);
+  const std::string ext = lower_extension(output);
   if (options.width < 100 || options.height < 100 || options.width > 10000 || options.height > 10000) {
     throw PlotError(PlotError::Kind::bad_input, "the picture size must be between 100 and 10000");
   }
@@ -208,11 +218,10 @@ void plot_curves(const std::string& csv_text, const std::string& output, const P
     }
   }
   if (curves.empty()) throw PlotError(PlotError::Kind::bad_input, "the CSV holds no curve");
-
-  try {
-    check_output_path(output);
-  } catch (const OutputError& e) {
-    throw PlotError(PlotError::Kind::io, e.what());
+  std::size_t numbers = 0;
+  for (const auto& [id, series] : curves) numbers += series.points.size();
+  if (numbers == 0) {
+    throw PlotError(PlotError::Kind::bad_input, "the column \"" + y.column + "\" holds no number to draw");
   }
   const std::filesystem::path out(output);
   const std::string folder = out.parent_path().empty() ? "." : out.parent_path().string();
@@ -259,7 +268,7 @@ void plot_curves(const std::string& csv_text, const std::string& output, const P
     const double pad = std::max(0.25 * (hi - lo), 1e-9 + 1e-6 * std::max(std::abs(lo), std::abs(hi)));
     gp << "set yrange [" << lo - pad << ":" << hi + pad << "]\n";
   }
-  if (std::isfinite(xmin) && xmin >= 0.0) gp << "set xrange [0:" << 1.05 * xmax << "]\n";
+  if (std::isfinite(xmin) && xmin >= 0.0 && xmax > 0.0) gp << "set xrange [0:" << 1.05 * xmax << "]\n";
   gp.precision(10);
   for (std::size_t i = 0; i < order.size(); ++i) {
     gp << "$c" << i << " << EOD\n";

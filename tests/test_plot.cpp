@@ -220,6 +220,17 @@ TEST_CASE("plot: the library call reports a bad CSV as bad input", "[plot]") {
     CHECK(std::string(e.what()).find("\"curve\"") != std::string::npos);
   }
   CHECK_FALSE(std::filesystem::exists(out));
+  // A column that is there but empty (the understeer gradient of a one-point curve).
+  try {
+    cornering::PlotOptions options;
+    options.y = "understeer_gradient";
+    cornering::plot_curves("curve,ay,understeer_gradient\n0,1,\n", out, options);
+    FAIL("plot_curves drew an empty column");
+  } catch (const cornering::PlotError& e) {
+    CHECK(e.kind() == cornering::PlotError::Kind::bad_input);
+    CHECK(std::string(e.what()).find("\"understeer_gradient\" holds no number") != std::string::npos);
+  }
+  CHECK_FALSE(std::filesystem::exists(out));
   // The smallest usable CSV: one curve of two points.
   cornering::plot_curves("curve,ay,delta_minus_l_rho\n0,0,0\n0,1,0.01\n", out);
   CHECK(svg_plot_groups(test::read_file(out)).size() == 1);
@@ -238,4 +249,25 @@ TEST_CASE("plot: without gnuplot the error says how to install it", "[plot]") {
   CHECK(r.err.find("gnuplot is not installed") != std::string::npos);
   CHECK(r.err.find("apt-get install gnuplot-nox") != std::string::npos);
   CHECK_FALSE(std::filesystem::exists(dir.file("out.svg")));
+}
+
+TEST_CASE("sweep --plot writes the CSV and the picture, and refuses a bad picture name before any work", "[plot]") {
+  test::TempDir dir;
+  const std::string csv = dir.file("curves.csv");
+  const std::string svg_file = dir.file("curves.svg");
+  test::CliResult r = test::run_cli({"sweep", "--speed", "10,20", "-o", csv, "--plot", svg_file});
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  CHECK(test::parse_csv(test::read_file(csv)).rows.size() > 100);
+  CHECK(svg_plot_groups(test::read_file(svg_file)).size() == 3);  // two curves and their folds
+
+  const std::vector<std::string> before = folder_listing(dir.path());
+  r = test::run_cli({"sweep", "--speed", "10,20", "-o", dir.file("other.csv"), "--plot", dir.file("curves.pdf")});
+  CHECK(r.exit_code == 2);
+  CHECK(r.err.find("must be a .png or .svg file") != std::string::npos);
+  r = test::run_cli({"sweep", "--speed", "10,20", "-o", dir.file("other.csv"), "--plot",
+                     dir.file("no-such-folder") + "/curves.svg"});
+  CHECK(r.exit_code == 5);
+  CHECK(r.err.find("does not exist") != std::string::npos);
+  CHECK(folder_listing(dir.path()) == before);  // no CSV was written by either
 }

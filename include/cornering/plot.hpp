@@ -34,6 +34,10 @@ struct PlotOptions {
   int height = 640;
 };
 
+/// Checks before any work that `output` can take a picture: a .png or .svg
+/// name in a writable folder. Throws PlotError.
+void check_plot_output(const std::string& output);
+
 /// Draws every curve of `csv_text` (one line per curve id, folds marked) into
 /// `output`, a .png or .svg file, written whole or not at all. Throws PlotError.
 void plot_curves(const std::string& csv_text, const std::string& output, const PlotOptions& options = {});
