@@ -124,22 +124,33 @@ int run_paper(const PaperArgs& args) {
   }
 
   std::vector<std::string> texts(figs.size());
+  std::vector<int> dropped(figs.size(), 0);
   parallel_for(figs.size(), threads, [&](std::size_t f, int) {
     CsvWriter csv({"tyre"});
     csv.curve_header();
     int id = 0;
     for (const std::size_t i : figure_curves[f]) {
       const std::vector<std::string> extra = {std::string(to_string(jobs[i].tyre))};
-      for (const CurvePoint& p : curves[i].points) csv.curve_row(id, p, l, extra);
+      for (const CurvePoint& p : curves[i].points) dropped[f] += !csv.curve_row(id, p, l, extra);
       ++id;
     }
     texts[f] = csv.text();
   });
+  // Every CSV is written before any picture is drawn: a missing gnuplot
+  // costs the pictures only.
+  std::vector<std::string> paths;
   for (std::size_t f = 0; f < figs.size(); ++f) {
-    const std::string path = (std::filesystem::path(args.directory) / figs[f].file).string();
-    write(path, texts[f]);
-    std::cerr << path << ": " << figs[f].title << " (" << figure_curves[f].size() << " curves)\n";
-    if (args.plot) plot_paper_figure(path, figs[f].file, figs[f].title);
+    paths.push_back((std::filesystem::path(args.directory) / figs[f].file).string());
+    write(paths.back(), texts[f]);
+    std::cerr << paths.back() << ": " << figs[f].title << " (" << figure_curves[f].size() << " curves)\n";
+    if (dropped[f] > 0) {
+      incomplete = true;
+      std::cerr << "cornering paper: " << dropped[f] << " rows of " << figs[f].file
+                << " held a non-finite value and were not written\n";
+    }
+  }
+  if (args.plot) {
+    for (std::size_t f = 0; f < figs.size(); ++f) plot_paper_figure(paths[f], figs[f].file, figs[f].title);
   }
   if (interrupt_flag().load()) return kInterrupted;
   return incomplete ? kNoSteadyState : kOk;
