@@ -2,6 +2,6 @@
 find_package(benchmark REQUIRED)
 add_executable(cornering_bench bench_solver.cpp)
 target_link_libraries(cornering_bench PRIVATE cornering::cornering benchmark::benchmark
-  SUNDIALS::kinsol SUNDIALS::nvecserial SUNDIALS::sunmatrixdense SUNDIALS::sunlinsoldense)
+  SUNDIALS::kinsol SUNDIALS::nvecserial SUNDIALS::sunmatrixdense)
 # The corrector benchmarks reach the internal engine (src/engine.hpp).
 target_include_directories(cornering_bench PRIVATE ${PROJECT_SOURCE_DIR}/src)

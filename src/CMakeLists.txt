@@ -33,7 +33,7 @@ target_include_directories(cornering
 target_compile_features(cornering PUBLIC cxx_std_17)
 target_link_libraries(cornering
   PUBLIC Eigen3::Eigen
-  PRIVATE SUNDIALS::kinsol SUNDIALS::nvecserial SUNDIALS::sunmatrixdense SUNDIALS::sunlinsoldense
+  PRIVATE SUNDIALS::kinsol SUNDIALS::nvecserial SUNDIALS::sunmatrixdense
           tomlplusplus::tomlplusplus Threads::Threads)
 target_compile_options(cornering PRIVATE -Wall -Wextra -Wpedantic)
 set_target_properties(cornering PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -17,18 +17,6 @@ std::string failure_reason(const CorrectorOutcome& out, double tolerance);
 /// "at ay = ... m/s^2: <failure_reason>"
 std::string failure_message(const CorrectorOutcome& out, double ay, double tolerance);
 
-/// The reported state at a solved point y of a system.
-template <class System>
-SteadyState state_at(const System& system, const typename System::template Point<double>& y) {
-  const Kinematics<double> k = system.unpack(y);
-  Forces<double> f;
-  typename System::template Residual<double> F;
-  system(y, F, &f);
-  SteadyState s = make_steady_state(system.manoeuvre(), k, f);
-  s.stable = lateral_stability(system.model(), k).stable;
-  return s;
-}
-
 /// The reported state at the engine's cached point (no re-evaluation).
 template <class Diff>
 SteadyState state_at_cache(const Engine<Diff>& engine) {

@@ -196,7 +196,7 @@ TEST_CASE("package: an outside project finds the installed cornering and runs an
   r = run(pkg + " --libs --static cornering", dir);
   CHECK(r.exit_code == 0);
   for (const char* lib : {"-lsundials_kinsol", "-lsundials_nvecserial", "-lsundials_sunmatrixdense",
-                          "-lsundials_sunlinsoldense", "-ltomlplusplus"}) {
+                          "-ltomlplusplus"}) {
     INFO(lib << " in " << r.out);
     CHECK(r.out.find(lib) != std::string::npos);
   }

@@ -93,8 +93,3 @@ TEST_CASE("Linear tyre stiffness and load sensitivity, eq. (15)", "[tyre]") {
   CHECK(slip_stiffness(p, p.q4) == Approx(p.q3).epsilon(1e-15));
 }
 
-TEST_CASE("Isotropic force points opposite to the slip, eq. (11)", "[tyre]") {
-  const TyreForce<double> f = isotropic_force(1000.0, 0.02, -0.01);
-  CHECK(f.Fx == Approx(-20.0));
-  CHECK(f.Fy == Approx(10.0));
-}

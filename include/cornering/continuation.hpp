@@ -55,8 +55,6 @@ std::string_view to_string(PointKind k);  ///< "regular", "start", "fold", "end"
 /// Rates of change along the curve per unit arclength (SI quantities).
 struct CurveRates {
   double ay = 0.0, beta = 0.0, rho = 0.0, delta = 0.0, xi21 = 0.0, xi22 = 0.0, Mz2 = 0.0;
-  /// d q / d ay from the rates; infinite at a fold.
-  double per_ay(double dq_ds) const { return dq_ds / ay; }
 };
 
 /// One solved point of a curve: the state, its label, and the curve's tangent there.

@@ -37,7 +37,6 @@ class CsvWriter {
   bool curve_row(int curve, const CurvePoint& p, double wheelbase, const std::vector<std::string>& extra = {});
 
   const std::string& text() const { return text_; }
-  void clear() { text_.clear(); }
 
  private:
   void header(const std::vector<std::string_view>& columns);

@@ -108,20 +108,6 @@ class SteadyStateSystem {
     return {};
   }
 
-  /// The handling-diagram ordinate delta - l rho [rad] is linear in y:
-  /// H(y) = gradient . y + offset. Used for the understeer gradient (34).
-  Point<double> handling_gradient() const {
-    Point<double> c = Point<double>::Zero();
-    switch (manoeuvre_.kind) {
-      case ManoeuvreKind::constant_speed:
-        c[kManoeuvre] = 1.0;
-        c[kLambda] = -l_ * g_ / (manoeuvre_.held * manoeuvre_.held);
-        break;
-      case ManoeuvreKind::constant_steer: c[kManoeuvre] = -1.0; break;
-      case ManoeuvreKind::constant_radius: c[kManoeuvre] = 1.0; break;
-    }
-    return c;
-  }
 
  private:
   const Model* model_;

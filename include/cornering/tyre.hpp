@@ -112,16 +112,4 @@ inline double magic_formula_force(const TyreParameters& p, double s, double Fz) 
   return magic_formula_secant_stiffness(p, s * s, Fz) * s;
 }
 
-/// Force components of an isotropic tyre from its secant stiffness, eq. (11).
-template <class T>
-struct TyreForce {
-  T Fx;
-  T Fy;
-};
-
-template <class T>
-TyreForce<T> isotropic_force(const T& secant_stiffness, const T& sigma_x, const T& sigma_y) {
-  return {T(-sigma_x * secant_stiffness), T(-sigma_y * secant_stiffness)};  // eq. (11)
-}
-
 }  // namespace cornering
