@@ -14,6 +14,12 @@ const std::vector<std::string_view>& steady_state_columns() {
   return columns;
 }
 
+std::array<double, kSteadyStateNumbers> steady_state_values(const SteadyState& s, double wheelbase) {
+  return {s.manoeuvre.held, s.ay,   s.u,    s.beta, s.rho,  s.delta, s.delta_minus_l_rho(wheelbase),
+          s.alpha1,         s.alpha2, s.xi21, s.xi22, s.Mz2,  s.Fx21,  s.Fx22,
+          s.Fy1,            s.Fy2,  s.Fz11, s.Fz12, s.Fz21, s.Fz22};
+}
+
 std::vector<std::string_view> curve_columns() {
   std::vector<std::string_view> c = {"curve"};
   const auto& s = steady_state_columns();
@@ -57,26 +63,7 @@ void CsvWriter::number(double x) {
 void CsvWriter::field(std::string_view s) { text_ += s; }
 
 bool CsvWriter::state_fields(const SteadyState& s, double wheelbase) {
-  const double values[] = {s.manoeuvre.held,
-                           s.ay,
-                           s.u,
-                           s.beta,
-                           s.rho,
-                           s.delta,
-                           s.delta_minus_l_rho(wheelbase),
-                           s.alpha1,
-                           s.alpha2,
-                           s.xi21,
-                           s.xi22,
-                           s.Mz2,
-                           s.Fx21,
-                           s.Fx22,
-                           s.Fy1,
-                           s.Fy2,
-                           s.Fz11,
-                           s.Fz12,
-                           s.Fz21,
-                           s.Fz22};
+  const std::array<double, kSteadyStateNumbers> values = steady_state_values(s, wheelbase);
   for (double v : values) {
     if (!std::isfinite(v)) return false;
   }

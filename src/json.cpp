@@ -137,13 +137,8 @@ JsonWriter& JsonWriter::null() {
 
 bool write_steady_state(JsonWriter& json, const SteadyState& s, double wheelbase,
                         const std::vector<std::pair<std::string, double>>& extra) {
-  // In the order of steady_state_columns(), between "manoeuvre" and "stable".
-  const double values[] = {s.manoeuvre.held, s.ay,    s.u,    s.beta, s.rho,  s.delta, s.delta_minus_l_rho(wheelbase),
-                           s.alpha1,         s.alpha2, s.xi21, s.xi22, s.Mz2,  s.Fx21,  s.Fx22,
-                           s.Fy1,            s.Fy2,   s.Fz11, s.Fz12, s.Fz21, s.Fz22};
+  const std::array<double, kSteadyStateNumbers> values = steady_state_values(s, wheelbase);
   const std::vector<std::string_view>& columns = steady_state_columns();
-  static_assert(sizeof values / sizeof values[0] == 20, "one value per numeric column");
-  if (columns.size() != 22) throw JsonError("JSON: the steady-state columns changed; update write_steady_state");
   for (double v : values) {
     if (!std::isfinite(v)) return false;
   }
@@ -152,8 +147,8 @@ bool write_steady_state(JsonWriter& json, const SteadyState& s, double wheelbase
   }
   json.begin_object();
   json.key(columns[0]).string(to_string(s.manoeuvre.kind));
-  for (std::size_t i = 0; i < 20; ++i) json.key(columns[i + 1]).number(values[i]);
-  json.key(columns[21]).boolean(s.stable);
+  for (std::size_t i = 0; i < kSteadyStateNumbers; ++i) json.key(columns[i + 1]).number(values[i]);
+  json.key(columns[kSteadyStateNumbers + 1]).boolean(s.stable);
   for (const auto& [name, v] : extra) json.key(name).number(v);
   json.end_object();
   return true;

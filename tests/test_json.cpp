@@ -345,6 +345,7 @@ TEST_CASE("json: a steady state has the CSV's columns as members", "[json]") {
   const double l = model.derived().l;
   const Json v = parse_json(cornering::steady_state_json(r.state, l));
   const auto& columns = cornering::steady_state_columns();
+  REQUIRE(columns.size() == cornering::kSteadyStateNumbers + 2);  // manoeuvre, the numbers, stable
   REQUIRE(v.members.size() == columns.size());
   for (std::size_t i = 0; i < columns.size(); ++i) CHECK(v.members[i].first == columns[i]);
   CHECK(v.at("manoeuvre").text == "steer");

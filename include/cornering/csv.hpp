@@ -6,14 +6,20 @@
 #include "cornering/continuation.hpp"
 #include "cornering/steady_state_result.hpp"
 
+#include <array>
 #include <string>
 #include <string_view>
 #include <vector>
 
 namespace cornering {
 
-/// The columns of `cornering solve`, in order.
+/// The columns of `cornering solve`, in order: "manoeuvre", the
+/// kSteadyStateNumbers numeric columns, "stable".
 const std::vector<std::string_view>& steady_state_columns();
+constexpr std::size_t kSteadyStateNumbers = 20;
+/// The numeric columns' values of a state, in the order of
+/// steady_state_columns() (held, ay, u, ... Fz22), SI units and radians.
+std::array<double, kSteadyStateNumbers> steady_state_values(const SteadyState& s, double wheelbase);
 /// The columns of `cornering sweep`: curve, the steady-state columns,
 /// understeer_gradient, point.
 std::vector<std::string_view> curve_columns();
