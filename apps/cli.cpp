@@ -1,8 +1,15 @@
 #include "cli.hpp"
 
 #include <atomic>
+#include <cerrno>
 #include <cmath>
 #include <csignal>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+
+#include <unistd.h>
 
 namespace cornering::cli {
 
@@ -150,9 +157,6 @@ void write(const std::string& path, const std::string& text) {
   }
 }
 
-}  // namespace cornering::cli
-
-namespace cornering::cli {
 void check_output_path_or_fail(const std::string& path) {
   try {
     check_output_path(path);
@@ -160,17 +164,6 @@ void check_output_path_or_fail(const std::string& path) {
     throw Failure(kIoError, e.what());
   }
 }
-}  // namespace cornering::cli
-
-#include <unistd.h>
-
-#include <cerrno>
-#include <cstring>
-#include <filesystem>
-
-#include <cstdio>
-
-namespace cornering::cli {
 
 void add_study_options(CLI::App& app, StudyArgs& args) {
   app.add_option("--vary", args.vary,
@@ -257,12 +250,6 @@ void Progress::step() {
   std::fflush(stderr);
 }
 
-}  // namespace cornering::cli
-
-#include <fstream>
-#include <sstream>
-
-namespace cornering::cli {
 std::string read_text_file(const std::string& path) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) throw Failure(kIoError, "cannot read " + path + ": it is a directory");
@@ -278,9 +265,7 @@ std::string read_text_file(const std::string& path) {
   if (in.bad()) throw Failure(kIoError, "cannot read " + path);
   return text;
 }
-}  // namespace cornering::cli
 
-namespace cornering::cli {
 Output::Output(const std::string& path) {
   try {
     file_ = std::make_unique<OutputFile>(path);

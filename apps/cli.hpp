@@ -67,14 +67,8 @@ void write(const std::string& path, const std::string& text);
 const std::atomic<bool>& interrupt_flag();
 void install_signal_handlers();
 
-}  // namespace cornering::cli
-
-namespace cornering::cli {
 /// check_output_path, mapping failure to kIoError.
 void check_output_path_or_fail(const std::string& path);
-}  // namespace cornering::cli
-
-namespace cornering::cli {
 
 /// --vary KEY=START:STOP:N (repeatable) and --jobs N.
 struct StudyArgs {
@@ -108,18 +102,13 @@ class Progress {
   bool enabled_;
 };
 
-}  // namespace cornering::cli
-
-namespace cornering::cli {
-/// The whole text of an input file (kUsageError if it cannot be read).
+/// The whole text of an input file, at most 1 GiB (kIoError if it cannot be read).
 std::string read_text_file(const std::string& path);
 /// plot_curves, mapping PlotError to exit codes.
 void plot_or_fail(const std::string& csv_text, const std::string& output, const PlotOptions& options);
 /// Renders a figure of `cornering paper --plot` beside its CSV.
 void plot_paper_figure(const std::string& csv_path, const std::string& file, const std::string& title);
-}  // namespace cornering::cli
 
-namespace cornering::cli {
 /// An OutputFile whose failures are Failure(kIoError).
 class Output {
  public:
