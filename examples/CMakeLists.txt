@@ -24,12 +24,26 @@ set(examples
   handling_curve    # one handling curve through its fold, as a sweep CSV
   locked_vs_open    # the same car with a locked and an open differential
   custom_vehicle)   # a vehicle built in code, no file
+
+# What each example must print (regular expressions; the values are those of
+# the test suite: the fold of the 20 m/s curve, eq. (35)'s state at 4 m/s^2...).
+set(expect_steady_state
+  "u +20 +m/s" "rho +0.01 +1/m" "delta_minus_l_rho +0[.]0203638848" "Mz2 +-520[.]633" "stable +1")
+set(expect_handling_curve
+  "^curve,manoeuvre,held,ay," "fold at ay = 8[.]9957" "stop: beta bound")
+set(expect_locked_vs_open
+  "4 +1[.]1667[0-9] +0[.]8611[0-9] +-520[.]6 +0[.]0" "largest ay: locked 8[.]9958 m/s.2, open 8[.]7207 m/s.2")
+set(expect_custom_vehicle
+  "saloon-rwd: K0 = 0[.]00154211 s.2/m" "locked differential: u = 15[.]8114 m/s" "open differential: .*Mz2 = 0[.]00 N m")
+
 foreach(example IN LISTS examples)
   add_executable(example_${example} ${example}.cpp)
   target_link_libraries(example_${example} PRIVATE cornering::cornering)
   target_compile_options(example_${example} PRIVATE -Wall -Wextra)
   if(in_project AND CORNERING_BUILD_TESTS)
-    # Each example checks its own results and exits 0 only when they hold.
-    add_test(NAME example.${example} COMMAND example_${example})
+    # Exit 0 (each example checks that it solved) and the expected numbers.
+    add_test(NAME example.${example}
+             COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:example_${example}> "-DEXPECT=${expect_${example}}"
+                     -P ${PROJECT_SOURCE_DIR}/cmake/run_example.cmake)
   endif()
 endforeach()

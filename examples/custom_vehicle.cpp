@@ -3,6 +3,7 @@
 // theory's coefficients and one steady state with each differential.
 #include <cornering/cornering.hpp>
 
+#include <cmath>
 #include <cstdio>
 
 namespace {
@@ -53,7 +54,8 @@ int main() {
       return 1;
     }
     std::printf("R = 50 m, ay = 5 m/s^2, %s differential: u = %.4f m/s, delta = %.5f rad, Mz2 = %.2f N m, %s\n",
-                d == Differential::locked ? "locked" : "open", r.state.u, r.state.delta, r.state.Mz2,
+                d == Differential::locked ? "locked" : "open", r.state.u, r.state.delta,
+                std::abs(r.state.Mz2) < 0.005 ? 0.0 : r.state.Mz2,  // no "-0.00" for the open differential's zero
                 r.state.stable ? "stable" : "unstable");
   }
   return 0;
