@@ -145,7 +145,8 @@ TEST_CASE("a signal while a study's variants are read stops it with 130", "[inte
   test::TempDir dir;
   const std::string csv_path = dir.file("rows.csv");
   const std::string err_path = dir.file("stderr.txt");
-  // 1000 x 1000 variants: each is a vehicle file parsed and validated, for a minute or more.
+  // 1000 x 1000 variants: each a copy of the car with two keys applied and validated,
+  // about 3 s in all (Release; more under the sanitizers), so 0.5 s lands while reading.
   Child child({"solve", "--speed", "20", "--ay", "1", "--vary", "body.mass=1000:2000:1000", "--vary",
                "body.yaw_inertia=1000:2000:1000", "-o", csv_path},
               err_path);
