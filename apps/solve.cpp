@@ -6,6 +6,7 @@
 #include <atomic>
 #include <iostream>
 #include <memory>
+#include <optional>
 
 namespace cornering::cli {
 
@@ -65,12 +66,20 @@ int run_solve(const SolveArgs& args) {
   // --format json: {"rows": [one object per solved steady state, the CSV's
   // columns as members, then the varied keys], "failures": [{"manoeuvre",
   // "held", "ay", "message", the varied keys}]}.
+  //
+  // Rows stream into the output as variants finish (a temporary file renamed
+  // when complete), so a study of any size holds no copy of its whole output.
+  // A CSV is opened at its first solved row: when none solves there is no
+  // file and nothing on standard output. A JSON document is always written
+  // (its failures say why), so it is opened at once.
   const bool json_format = args.format == "json";
   CsvWriter csv(study.keys);
   JsonWriter json(2);
-  std::vector<FailedRequest> failed;
+  std::vector<FailedRequest> failed;  // kept for the JSON document's "failures"
+  std::optional<Output> out;
   if (json_format) {
     json.begin_object().key("rows").begin_array();
+    out.emplace(args.output);
   } else {
     csv.solve_header();
   }
@@ -95,7 +104,7 @@ int run_solve(const SolveArgs& args) {
       const double ay = args.ay[j % args.ay.size()];
       if (!r.summary.converged()) {
         std::cerr << "cornering solve: " << r.summary.message << variant << "\n";
-        failed.push_back({man, ay, r.summary.message, extra_values});
+        if (json_format) failed.push_back({man, ay, r.summary.message, extra_values});
         ++failures;
       } else if (json_format ? write_steady_state(json, r.state, l, extra_values) : csv.solve_row(r.state, l, extra)) {
         ++solved;
@@ -103,11 +112,17 @@ int run_solve(const SolveArgs& args) {
         const std::string message = "at ay = " + format_double(r.state.ay) +
                                     " m/s^2 a reported value is not finite; the row is not written";
         std::cerr << "cornering solve: " << message << "\n";
-        failed.push_back({man, ay, message, extra_values});
+        if (json_format) failed.push_back({man, ay, message, extra_values});
         ++failures;
       }
     }
-    results[i].clear();
+    results[i] = {};
+    if (json_format) {
+      out->write(json.take());
+    } else if (solved > 0) {
+      if (!out) out.emplace(args.output);
+      out->write(csv.take());
+    }
   };
   parallel_for(n, args.study.jobs, work, done);
   if (json_format) {
@@ -123,10 +138,9 @@ int run_solve(const SolveArgs& args) {
       json.end_object();
     }
     json.end_array().end_object();
-    write(args.output, json.text());
-  } else if (solved > 0) {  // rows that solved are kept; when none did there is nothing to write
-    write(args.output, csv.text());
+    out->write(json.take());
   }
+  if (out) out->commit();  // rows that solved are kept, also when others failed
   if (interrupt_flag().load()) {
     std::cerr << "cornering solve: interrupted; every steady state solved so far was written";
     if (skipped > 0) std::cerr << " (" << skipped.load() << " of " << n << " variants not started)";

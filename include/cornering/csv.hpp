@@ -9,6 +9,7 @@
 #include <array>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 namespace cornering {
@@ -43,6 +44,9 @@ class CsvWriter {
   bool curve_row(int curve, const CurvePoint& p, double wheelbase, const std::vector<std::string>& extra = {});
 
   const std::string& text() const { return text_; }
+  /// Moves out the text written so far, to stream it; the next rows continue
+  /// the same table.
+  std::string take() { return std::exchange(text_, std::string()); }
 
  private:
   void header(const std::vector<std::string_view>& columns);

@@ -53,6 +53,9 @@ class JsonWriter {
   /// The text so far; a complete JSON value once every container is closed
   /// (then it ends in a newline).
   const std::string& text() const { return text_; }
+  /// Moves out the text written so far, to stream it; the writer carries on
+  /// where it was (open containers, commas), so the pieces join to the value.
+  std::string take() { return std::exchange(text_, std::string()); }
   /// True when something was written and every container is closed.
   bool complete() const { return started_ && stack_.empty(); }
 
