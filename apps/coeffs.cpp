@@ -38,8 +38,8 @@ int run_coeffs(const CoeffsArgs& args) {
       {"C2", q.C2, "N/rad", "rear tyre slip stiffness at static load, eq. (15)"},
       {"k1", q.k1, "1/rad", "front tyre dC/dFz at static load, eq. (15)"},
       {"k2", q.k2, "1/rad", "rear tyre dC/dFz at static load, eq. (15)"},
-      {"B1", q.B1, "1/m", "front load-transfer coefficient, eq. (17)"},
-      {"B2", q.B2, "1/m", "rear load-transfer coefficient, eq. (17)"},
+      {"B1", q.B1, "-", "front load-transfer coefficient, eq. (17)"},
+      {"B2", q.B2, "-", "rear load-transfer coefficient, eq. (17)"},
       {"A", q.A, "N m^2/rad", "C2 t2^2 / 2, eq. (25)"},
       {"Cc", q.Cc, "kg m/rad", "k2 B2 m t2 (the paper's C), eq. (25)"},
   };

@@ -1,7 +1,8 @@
 // One steady state: the bundled car (Magic Formula tyres, locked differential)
 // at a constant speed of 20 m/s and a lateral acceleration of 4 m/s^2 -- the
 // row of `cornering solve --speed 20 --ay 4`, printed one quantity per line as
-// "name value unit" (SI units and radians, the CSV's names and exact numbers).
+// "name value unit" (SI units and radians, the CSV's names, shortest exact decimals;
+// a cold solve, so the last digits may differ from solve's, which follows the branch).
 #include <cornering/cornering.hpp>
 
 #include <cstdio>
