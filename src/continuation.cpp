@@ -39,7 +39,7 @@ std::string_view to_string(StopReason r) {
     case StopReason::point_budget: return "point budget";
     case StopReason::step_too_small: return "step below minimum";
     case StopReason::non_finite: return "non-finite value";
-    case StopReason::start_failed: return "no steady state at the start";
+    case StopReason::start_failed: return "no start";
     case StopReason::interrupted: return "interrupted";
     case StopReason::invalid_request: return "invalid request";
   }
@@ -197,13 +197,18 @@ class Driver {
     return engine_.tangent(previous, t) ? t : previous;
   }
 
-  /// The bound the state at y is outside of, if any (with a message in `why`).
-  std::optional<StopReason> bound_violated(const Vec& y, std::string& why) const {
+  /// The bound the state at y is outside of, if any (with a message in
+  /// `why`: "... would pass its bound ... (at ay = ...)" for a step, "... is
+  /// beyond the bound ..." for the start point).
+  std::optional<StopReason> bound_violated(const Vec& y, std::string& why, bool at_start = false) const {
     const Kinematics<double> k = engine_.system().unpack(y);
     const double u = std::sqrt(std::max(k.u2, 0.0));
     auto msg = [&](const char* what, double value, double bound, const char* unit) {
-      why = std::string(what) + " = " + format_number(value) + " " + unit + " would pass its bound " +
-            format_number(bound) + " " + unit + " (at ay = " + format_number(k.ay) + " m/s^2)";
+      const std::string v = format_number(value) + (*unit ? " " : "") + unit;
+      const std::string b = format_number(bound) + (*unit ? " " : "") + unit;
+      why = at_start ? std::string(what) + " = " + v + " is beyond the bound " + b
+                     : std::string(what) + " = " + v + " would pass its bound " + b + " (at ay = " +
+                           format_number(k.ay) + " m/s^2)";
     };
     if (std::abs(k.beta) > opt_.max_abs_beta) {
       msg("|beta|", std::abs(k.beta), opt_.max_abs_beta, "rad");
@@ -334,13 +339,13 @@ class Driver {
     }
   }
 
-  void fail_pending_targets(const std::string& why) {
+  void fail_pending_targets(const std::string& why, const char* prefix = "no steady state at ay = ") {
     if (!targets_) return;
     for (; next_target_ < targets_->size(); ++next_target_) {
       const Target& tg = (*targets_)[next_target_];
       SolveResult& answer = (*answers_)[tg.index];
       answer.summary.status = SolveStatus::not_converged;
-      answer.summary.message = "no steady state at ay = " + format_number(tg.lambda * g()) + " m/s^2: " + why;
+      answer.summary.message = prefix + format_number(tg.lambda * g()) + " m/s^2: " + why;
     }
   }
 
@@ -405,15 +410,15 @@ class Driver {
     }
     {
       std::string why;
-      if (bound_violated(y, why)) {  // the model's small-angle range is exceeded from the start
-        stop(StopReason::start_failed, start() + "where the steady state lies outside the model's range: " + why);
-        fail_pending_targets(curve_->stop_message);
+      if (bound_violated(y, why, true)) {  // the model's small-angle range is exceeded from the start
+        stop(StopReason::start_failed, start() + "where the steady state is outside the model's range: " + why);
+        fail_pending_targets(curve_->stop_message, "no steady state within the model's range at ay = ");
         return;
       }
     }
     Vec t;
     if (!engine_.tangent(Vec::Unit(N), t)) {
-      stop(StopReason::start_failed, "the start point at ay = " + format_number(ay0) + " m/s^2 is singular");
+      stop(StopReason::start_failed, start() + "where the steady state is singular (no tangent)");
       fail_pending_targets(curve_->stop_message);
       return;
     }

@@ -82,7 +82,7 @@ enum class StopReason {
   point_budget,        ///< max_points reached
   step_too_small,      ///< the step fell below min_step without a solution
   non_finite,          ///< a value became infinite or NaN
-  start_failed,        ///< no steady state at ay_start
+  start_failed,        ///< no usable steady state at ay_start (none found, outside the model's range, or singular)
   interrupted,         ///< the cancel flag was raised
   invalid_request,     ///< the manoeuvre or the options cannot be used
 };
