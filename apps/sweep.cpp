@@ -70,6 +70,7 @@ int run_sweep_curves(const ModelArgs& model_args, const std::vector<Manoeuvre>& 
   out.write(csv.text());
   std::string text = plot.empty() ? std::string() : csv.text();  // only what the picture needs
   bool incomplete = false;
+  bool any_rows = false;
   std::size_t skipped = 0;
   std::vector<std::string> failed_variants;
 
@@ -116,6 +117,7 @@ int run_sweep_curves(const ModelArgs& model_args, const std::vector<Manoeuvre>& 
     progress.step();
     VariantResult& result = results[i];
     out.write(result.rows);
+    any_rows = any_rows || !result.rows.empty();
     if (!plot.empty()) text += result.rows;
     for (const std::string& line : result.summaries) {
       if (!line.empty()) std::cerr << line << "\n";
@@ -136,19 +138,35 @@ int run_sweep_curves(const ModelArgs& model_args, const std::vector<Manoeuvre>& 
   parallel_for(n, study_args.jobs, work, done);
 
   out.commit();
-  if (!plot.empty()) plot_or_fail(text, plot, PlotOptions{});
   if (!failed_variants.empty()) {
     std::cerr << "cornering sweep: " << failed_variants.size() << " of " << n << " variants did not complete:";
     for (const std::string& v : failed_variants) std::cerr << "\n  " << v;
     std::cerr << "\n";
   }
-  if (interrupt_flag().load()) {
+  const bool interrupted = interrupt_flag().load();
+  if (interrupted) {
     std::cerr << "cornering sweep: interrupted; every point solved so far was written";
     if (skipped > 0) std::cerr << " (" << skipped << " of " << n << " variants not started)";
     std::cerr << "\n";
-    return kInterrupted;
   }
-  return incomplete ? kNoSteadyState : kOk;
+  int code = interrupted ? kInterrupted : incomplete ? kNoSteadyState : kOk;
+  // The picture comes last and never hides why the curves were cut short:
+  // a failed plot sets the exit code only when everything else succeeded.
+  if (!plot.empty()) {
+    if (interrupted) {
+      std::cerr << "cornering sweep: interrupted, so no picture was drawn\n";
+    } else if (!any_rows) {
+      std::cerr << "cornering sweep: no point was solved, so no picture was drawn\n";
+    } else {
+      try {
+        plot_or_fail(text, plot, PlotOptions{});
+      } catch (const Failure& f) {
+        std::cerr << "cornering: " << printable_line(f.what()) << "\n";
+        if (code == kOk) code = f.code();
+      }
+    }
+  }
+  return code;
 }
 
 Command add_sweep(CLI::App& app) {

@@ -270,4 +270,12 @@ TEST_CASE("sweep --plot writes the CSV and the picture, and refuses a bad pictur
   CHECK(r.exit_code == 5);
   CHECK(r.err.find("does not exist") != std::string::npos);
   CHECK(folder_listing(dir.path()) == before);  // no CSV was written by either
+
+  // A sweep whose only curve is refused at its start (a 5 m circle needs
+  // |delta| > 0.5 rad) exits 4 for that, not for the empty picture.
+  r = test::run_cli({"sweep", "--radius", "5", "-o", dir.file("empty.csv"), "--plot", dir.file("empty.svg")});
+  CHECK(r.exit_code == 4);
+  CHECK(r.err.find("outside the model's range") != std::string::npos);
+  CHECK(r.err.find("no point was solved, so no picture was drawn") != std::string::npos);
+  CHECK_FALSE(std::filesystem::exists(dir.file("empty.svg")));
 }
