@@ -315,16 +315,64 @@ TEST_CASE("Stability: the classical critical speed of an oversteering open-diffe
   }
 }
 
-TEST_CASE("The stability verdict flips only where the reduced trace or determinant changes sign", "[stability]") {
-  // stable = (trace < 0 and det > 0) of the reduced 2x2 matrix (stability.hpp):
-  // every flip along a curve must sit between points where one of the two
-  // changes sign, and nowhere else may the verdict change.
+namespace {
+
+/// The reduced matrix of stability.hpp computed another way: central
+/// differences of the lateral and yaw rows of eq. (2), in N and N m divided by
+/// m and J, with delta, u^2 and xi held, and Mz2 re-solved from its
+/// definition (4) by a secant iteration at every perturbed (beta, rho) instead
+/// of eliminated by AD and a Schur complement. Locked differential only (the
+/// open one adds the spin split).
+Eigen::Matrix2d reduced_matrix_by_differences(const Model& model, const Kinematics<double>& k0) {
+  const Vehicle& v = model.vehicle();
+  const double mg = v.body.mass * v.gravity;
+  const double mgl = mg * model.derived().l;
+  auto rows = [&](double beta, double rho) {
+    Kinematics<double> k = k0;
+    k.beta = beta;
+    k.rho = rho;
+    k.ay = k.u2 * rho;
+    Forces<double> f;
+    Eigen::Matrix<double, kEquilibriumEquations, 1> F;
+    auto evaluate = [&](double mz2) {
+      k.Mz2 = mz2;
+      REQUIRE(evaluate_forces(model, k, f).ok());
+      equilibrium(model, k, f, F);
+      return F[3];  // the definition of Mz2, eq. (4)
+    };
+    double a = k0.Mz2, b = k0.Mz2 + 1.0;
+    double fa = evaluate(a), fb = evaluate(b);
+    for (int i = 0; i < 50 && fb != 0.0 && fb != fa; ++i) {
+      const double c = b - fb * (b - a) / (fb - fa);
+      a = b;
+      fa = fb;
+      b = c;
+      fb = evaluate(b);
+    }
+    evaluate(b);
+    return Eigen::Vector2d(F[1] * mg / v.body.mass, F[2] * mgl / v.body.yaw_inertia);
+  };
+  const double hb = 1e-6;
+  const double hr = 1e-6 * std::max(std::abs(k0.rho), 1e-3);
+  Eigen::Matrix2d A;
+  A.col(0) = (rows(k0.beta + hb, k0.rho) - rows(k0.beta - hb, k0.rho)) / (2.0 * hb);
+  A.col(1) = (rows(k0.beta, k0.rho + hr) - rows(k0.beta, k0.rho - hr)) / (2.0 * hr);
+  return A;
+}
+
+}  // namespace
+
+TEST_CASE("The stability verdict agrees with an independent reduced matrix and flips once per curve", "[stability]") {
+  // stable = (trace < 0 and det > 0) of the reduced 2x2 matrix (stability.hpp).
+  // For the locked car the matrix is recomputed by differences at every point
+  // of the curve; both differentials must give a curve that starts stable,
+  // ends unstable and changes its verdict exactly once.
   struct Case {
     Differential differential;
     Manoeuvre manoeuvre;
   };
   for (const Case& k : {Case{Differential::locked, Manoeuvre::constant_speed(20.0)},
-                        Case{Differential::locked, Manoeuvre::constant_steer(2.0 * M_PI / 180.0)},
+                        Case{Differential::locked, Manoeuvre::constant_steer(radians_from_degrees(2.0))},
                         Case{Differential::open, Manoeuvre::constant_speed(20.0)},
                         Case{Differential::locked, Manoeuvre::constant_radius(35.0)}}) {
     const Model model = model_with(TyreModel::magic_formula, k.differential);
@@ -333,18 +381,23 @@ TEST_CASE("The stability verdict flips only where the reduced trace or determina
     CHECK(c.points.front().state.stable);
     CHECK_FALSE(c.points.back().state.stable);
     int flips = 0;
-    StabilityVerdict previous = lateral_stability(model, kinematics_of(c.points[0].state));
-    for (std::size_t i = 1; i < c.points.size(); ++i) {
-      const StabilityVerdict v = lateral_stability(model, kinematics_of(c.points[i].state));
+    int compared = 0;
+    for (std::size_t i = 0; i < c.points.size(); ++i) {
+      const Kinematics<double> kin = kinematics_of(c.points[i].state);
+      const StabilityVerdict v = lateral_stability(model, kin);
       CHECK(v.stable == c.points[i].state.stable);
-      CHECK(v.stable == (v.trace < 0.0 && v.determinant > 0.0));
-      if (v.stable != previous.stable) {
-        ++flips;
-        CHECK((v.trace * previous.trace <= 0.0 || v.determinant * previous.determinant <= 0.0));
-      }
-      previous = v;
+      if (i > 0) flips += c.points[i].state.stable != c.points[i - 1].state.stable;
+      if (k.differential != Differential::locked) continue;
+      const Eigen::Matrix2d A = reduced_matrix_by_differences(model, kin);
+      const double scale = A.cwiseAbs().maxCoeff();
+      INFO("ay = " << c.points[i].state.ay << ", trace " << v.trace << " vs " << A.trace() << ", det "
+                   << v.determinant << " vs " << A.determinant());
+      CHECK(std::abs(v.trace - A.trace()) <= 1e-6 * scale);
+      CHECK(std::abs(v.determinant - A.determinant()) <= 1e-6 * scale * scale);
+      ++compared;
     }
     CHECK(flips == 1);
+    if (k.differential == Differential::locked) CHECK(compared == static_cast<int>(c.points.size()));
   }
   // Where it flips depends on the manoeuvre: at 20 m/s the locked car loses
   // stability at its fold; at a constant 2 deg of steer, before it.
@@ -356,7 +409,9 @@ TEST_CASE("The stability verdict flips only where the reduced trace or determina
     return std::numeric_limits<double>::infinity();
   };
   const Curve speed = trace_curve(locked, Manoeuvre::constant_speed(20.0));
+  REQUIRE(speed.fold_ay().size() == 1);
   CHECK(first_unstable_ay(speed) == Approx(speed.fold_ay().front()).epsilon(1e-3));
-  const Curve steer = trace_curve(locked, Manoeuvre::constant_steer(2.0 * M_PI / 180.0));
+  const Curve steer = trace_curve(locked, Manoeuvre::constant_steer(radians_from_degrees(2.0)));
+  REQUIRE(steer.fold_ay().size() == 1);
   CHECK(first_unstable_ay(steer) < steer.fold_ay().front() - 0.05);
 }
