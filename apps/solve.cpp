@@ -126,7 +126,7 @@ int run_solve(const SolveArgs& args) {
   };
   parallel_for(n, args.study.jobs, work, done);
   if (json_format) {
-    // The document is written whole, even with no row: its failures say why.
+    // The document is completed even with no row: its failures say why.
     json.end_array().key("failures").begin_array();
     for (const FailedRequest& f : failed) {
       json.begin_object();

@@ -3,14 +3,23 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <iterator>
 
 namespace cornering {
 
+namespace {
+
+constexpr std::string_view kStateColumns[] = {
+    "manoeuvre", "held", "ay",   "u",    "beta", "rho",  "delta", "delta_minus_l_rho",
+    "alpha1",    "alpha2", "xi21", "xi22", "Mz2",  "Fx21", "Fx22",  "Fy1",
+    "Fy2",       "Fz11", "Fz12", "Fz21", "Fz22", "stable"};
+static_assert(std::size(kStateColumns) == kSteadyStateNumbers + 2,
+              "manoeuvre, one column per value of steady_state_values(), stable");
+
+}  // namespace
+
 const std::vector<std::string_view>& steady_state_columns() {
-  static const std::vector<std::string_view> columns = {
-      "manoeuvre", "held", "ay",   "u",    "beta", "rho",  "delta", "delta_minus_l_rho",
-      "alpha1",    "alpha2", "xi21", "xi22", "Mz2",  "Fx21", "Fx22",  "Fy1",
-      "Fy2",       "Fz11", "Fz12", "Fz21", "Fz22", "stable"};
+  static const std::vector<std::string_view> columns(std::begin(kStateColumns), std::end(kStateColumns));
   return columns;
 }
 

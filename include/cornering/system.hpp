@@ -108,7 +108,6 @@ class SteadyStateSystem {
     return {};
   }
 
-
  private:
   const Model* model_;
   Manoeuvre manoeuvre_;
