@@ -134,7 +134,7 @@ int run_paper(const PaperArgs& args) {
       for (const CurvePoint& p : curves[i].points) dropped[f] += !csv.curve_row(id, p, l, extra);
       ++id;
     }
-    texts[f] = csv.text();
+    texts[f] = csv.take();
   });
   // Every CSV is written before any picture is drawn: a missing gnuplot
   // costs the pictures only.

@@ -74,6 +74,11 @@ int run_sweep_curves(const ModelArgs& model_args, const std::vector<Manoeuvre>& 
   std::size_t skipped = 0;
   std::vector<std::string> failed_variants;
 
+  // A variant's text goes from its worker to the calling thread, and the
+  // buffer back to the next worker: no buffer grows from empty (copying
+  // itself and faulting in fresh pages) for each variant.
+  std::mutex spare_mutex;
+  std::vector<std::string> spare;
   auto work = [&](std::size_t i, int) {
     VariantResult& result = results[i];
     std::string variant;
@@ -96,6 +101,13 @@ int run_sweep_curves(const ModelArgs& model_args, const std::vector<Manoeuvre>& 
     }
     CurveTracer tracer(model, o);
     CsvWriter rows(study.keys);
+    {
+      std::lock_guard<std::mutex> lock(spare_mutex);
+      if (!spare.empty()) {
+        rows.reuse(std::move(spare.back()));
+        spare.pop_back();
+      }
+    }
     Curve c;
     for (std::size_t m = 0; m < mans.size(); ++m) {
       const int id = static_cast<int>(i * mans.size() + m);
@@ -111,7 +123,7 @@ int run_sweep_curves(const ModelArgs& model_args, const std::vector<Manoeuvre>& 
       result.summaries.push_back(curve_summary(id, c, variant));
       result.incomplete = result.incomplete || !c.complete();
     }
-    result.rows = rows.text();
+    result.rows = rows.take();
   };
   auto done = [&](std::size_t i) {
     progress.step();
@@ -132,6 +144,10 @@ int run_sweep_curves(const ModelArgs& model_args, const std::vector<Manoeuvre>& 
         }
         failed_variants.push_back(variant);
       }
+    }
+    {
+      std::lock_guard<std::mutex> lock(spare_mutex);
+      spare.push_back(std::move(result.rows));
     }
     result = VariantResult{};
   };

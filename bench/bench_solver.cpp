@@ -169,13 +169,19 @@ BENCHMARK(BM_CorrectorFixedSizeNewton);
 void BM_Curve(benchmark::State& state) {
   CurveTracer tracer(model());
   Curve curve;
-  long points = 0;
+  long points = 0, solves = 0, evaluations = 0;
   for (auto _ : state) {
     tracer.trace(kManoeuvre, curve);
     points += static_cast<long>(curve.points.size());
+    solves += curve.corrector_solves;
+    evaluations += curve.residual_evaluations;
     benchmark::DoNotOptimize(curve.points.data());
   }
   state.counters["points/curve"] = static_cast<double>(points) / state.iterations();
+  // Work per emitted point: corrector solves (steps, fold location, rejected
+  // steps) and residual + Jacobian evaluations (corrector, tangents).
+  state.counters["solves/point"] = static_cast<double>(solves) / static_cast<double>(points);
+  state.counters["evaluations/point"] = static_cast<double>(evaluations) / static_cast<double>(points);
   // Points per second of CPU time; us per point = 1e6 / this.
   state.counters["points_per_s"] = benchmark::Counter(static_cast<double>(points), benchmark::Counter::kIsRate);
 }

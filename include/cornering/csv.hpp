@@ -47,6 +47,12 @@ class CsvWriter {
   /// Moves out the text written so far, to stream it; the next rows continue
   /// the same table.
   std::string take() { return std::exchange(text_, std::string()); }
+  /// Continues in `buffer`'s storage, dropping its content and the text
+  /// written so far: a buffer returned after take() is reused, not regrown.
+  void reuse(std::string buffer) {
+    text_ = std::move(buffer);
+    text_.clear();
+  }
 
  private:
   void header(const std::vector<std::string_view>& columns);
