@@ -2,6 +2,7 @@
 #include "support.hpp"
 
 #include <atomic>
+#include <map>
 #include <set>
 #include <thread>
 
@@ -105,6 +106,27 @@ TEST_CASE("A 20-variant study gives byte-identical output with --jobs 1 and --jo
     CHECK(variants.size() == 20);
     CHECK(variants.begin()->first == 1000.0);
     CHECK(variants.rbegin()->second == 30000.0);
+    if (solve) {
+      CHECK(csv.rows.size() == 20 * 4);
+      continue;
+    }
+    // Each of the 40 curves once, in order, with one start point: no rows of
+    // a variant leak into the next one's (their buffers are reused).
+    const int id = csv.column("curve");
+    const int point = csv.column("point");
+    std::map<int, int> starts;
+    int previous = -1;
+    for (const auto& row : csv.rows) {
+      const int curve = std::stoi(row.at(id));
+      CHECK(curve >= previous);
+      previous = curve;
+      starts[curve] += row.at(point) == "start";
+    }
+    CHECK(starts.size() == 40);
+    for (const auto& [curve, n] : starts) {
+      INFO("curve " << curve);
+      CHECK(n == 1);
+    }
   }
 }
 
