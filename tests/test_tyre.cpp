@@ -10,6 +10,18 @@ const TyreParameters& rear() {
   return v.rear_tyre;
 }
 
+const TyreParameters& front() {
+  static const Vehicle v = reference_vehicle();
+  return v.front_tyre;
+}
+
+// Far from the reference tyres: strongly negative E, C near 2, a peak load
+// q4 below the loads tried.
+const TyreParameters& unusual() {
+  static const TyreParameters p{-2e-5, 1.3, 9e4, 1200.0, 1.9, -2.0};
+  return p;
+}
+
 // Ft(s) straight from eq. (12), independently of the library's s^2 form.
 double magic_formula_direct(const TyreParameters& p, double s, double Fz) {
   const double D = (p.q1 * Fz + p.q2) * Fz;
@@ -78,6 +90,30 @@ TEST_CASE("Magic Formula: exact AD derivatives match central differences", "[tyr
       CHECK(test::close(c.value(), magic_formula_secant_stiffness(p, s * s, Fz), 1e-15));
       CHECK(test::close(c.derivatives()[0], d_s2, 1e-5, 1.0));
       CHECK(test::close(c.derivatives()[1], d_Fz, 1e-7, 1e-3));
+    }
+  }
+}
+
+TEST_CASE("Magic Formula: the hand-written partials equal forward-mode AD of the formula", "[tyre]") {
+  // Independent of the closed form: Eigen's AutoDiff through every operation
+  // of eqs. (12)-(14), on both sides of the small-slip series and past the peak.
+  using AD = Dual<2>;
+  for (const TyreParameters* tyre : {&front(), &rear(), &unusual()}) {
+    const TyreParameters& p = *tyre;
+    for (double s : {0.0, 1e-7, 3e-5, 1e-4, 1e-3, 0.01, 0.08, 0.3, 1.0}) {
+      for (double Fz : {300.0, 1500.0, 2731.0, 4500.0, 7000.0}) {
+        const AD reference = detail::magic_formula_secant_stiffness_impl(p, AD(s * s, 2, 0), AD(Fz, 2, 1));
+        const SecantStiffness c = magic_formula_secant_stiffness_partials(p, s * s, Fz);
+        INFO("s = " << s << ", Fz = " << Fz);
+        CHECK(c.value == magic_formula_secant_stiffness(p, s * s, Fz));  // the residual's value, bit for bit
+        CHECK(test::close(c.value, reference.value(), 1e-15));
+        // d/d(s^2) holds (g' y' x - g) / x^2, x = B s: both ways of computing it
+        // round to about 1e-16 / x^2 relative just above the series (x^2 >= 1e-8).
+        const double B = slip_stiffness(p, Fz) / (p.C * friction_coefficient(p, Fz) * Fz);
+        const double x2 = B * B * s * s;
+        CHECK(test::close(c.d_s2, reference.derivatives()[0], 1e-12 + (x2 >= 1e-8 ? 1e-15 / x2 : 0.0)));
+        CHECK(test::close(c.d_Fz, reference.derivatives()[1], 1e-13));
+      }
     }
   }
 }

@@ -91,20 +91,57 @@ T magic_formula_secant_stiffness(const TyreParameters& p, const T& s2, const T& 
   return detail::magic_formula_secant_stiffness_impl(p, s2, Fz);
 }
 
+/// Ft(s, Fz) / s and its two partial derivatives, in closed form.
+struct SecantStiffness {
+  double value = 0.0;  ///< Ft / s [N/rad]
+  double d_s2 = 0.0;   ///< d(Ft/s)/d(s^2) [N/rad]
+  double d_Fz = 0.0;   ///< d(Ft/s)/dFz [1/rad]
+};
+
+/// Eqs. (12)-(14) differentiated by hand in (s^2, Fz): the same operations as
+/// the double overload for the value (so the two agree to the last bit), and
+/// the chain rule written out. With B = BCD / (C D), x = B s,
+/// y = x - E (x - atan x) and h(x) = sin(C atan y) / x, Ft / s = (BCD / C) h.
+inline SecantStiffness magic_formula_secant_stiffness_partials(const TyreParameters& p, double s2, double Fz) {
+  const double mu = friction_coefficient(p, Fz);
+  const double D = mu * Fz;          // eq. (13)
+  const double dD = p.q1 * Fz + mu;  // dD/dFz
+  const double r = Fz / p.q4;
+  const double BCD = (2.0 * p.q3) * r / (1.0 + r * r);  // eq. (14), as slip_stiffness
+  const double dBCD = (2.0 * p.q3 / p.q4) * (1.0 - r * r) / ((1.0 + r * r) * (1.0 + r * r));
+  const double B = BCD / (p.C * D);
+  const double dB = (dBCD * D - BCD * dD) / (p.C * D * D);
+  const double x2 = B * B * s2;
+  SecantStiffness out;
+  if (x2 < 1e-8) {  // the series of the generic overload
+    const double k = (1.0 + p.E) / 3.0 + p.C * p.C / 6.0;
+    out.value = BCD * (1.0 - x2 * k);
+    out.d_s2 = -BCD * k * B * B;
+    out.d_Fz = dBCD * (1.0 - x2 * k) - BCD * k * 2.0 * B * dB * s2;
+    return out;
+  }
+  const double x = std::sqrt(x2);
+  const double a1 = std::atan(x);
+  const double y = x - p.E * (x - a1);  // eq. (12), the argument
+  const double a2 = std::atan(y);
+  const double g = std::sin(p.C * a2);
+  out.value = BCD * g / (p.C * x);  // D sin(C atan y) / s
+  const double dy = 1.0 - p.E + p.E / (1.0 + x2);              // dy/dx
+  const double dg = p.C * std::cos(p.C * a2) / (1.0 + y * y);  // dg/dy
+  const double dh = (dg * dy * x - g) / x2;                     // dh/dx
+  const double scale = BCD / p.C;
+  out.d_s2 = scale * dh * (B * B / (2.0 * x));                    // dx/d(s^2) = B^2 / (2 x)
+  out.d_Fz = (dBCD / p.C) * (g / x) + scale * dh * (x * dB / B);  // dx/dFz = x B' / B
+  return out;
+}
+
 /// The same with exact derivatives over K unknowns: the tyre depends on two
-/// inputs only, so it is differentiated in (s^2, Fz) with a 2-vector and the
-/// chain rule gives the K-vector, instead of carrying K derivatives through
-/// every operation of the formula.
+/// inputs only, so its two partials (in closed form) and the chain rule give
+/// the K-vector, instead of carrying K derivatives through every operation.
 template <int K>
 Dual<K> magic_formula_secant_stiffness(const TyreParameters& p, const Dual<K>& s2, const Dual<K>& Fz) {
-  if constexpr (K <= 2) {
-    return detail::magic_formula_secant_stiffness_impl(p, s2, Fz);
-  } else {
-    const Dual<2> local = detail::magic_formula_secant_stiffness_impl(p, Dual<2>(s2.value(), 2, 0),
-                                                                      Dual<2>(Fz.value(), 2, 1));
-    const Eigen::Vector2d& d = local.derivatives();
-    return Dual<K>(local.value(), d[0] * s2.derivatives() + d[1] * Fz.derivatives());
-  }
+  const SecantStiffness c = magic_formula_secant_stiffness_partials(p, s2.value(), Fz.value());
+  return Dual<K>(c.value, c.d_s2 * s2.derivatives() + c.d_Fz * Fz.derivatives());
 }
 
 /// Magic Formula tangential force Ft(s, Fz), eq. (12) [N] (s >= 0).
