@@ -58,10 +58,12 @@ T slip_stiffness(const TyreParameters& p, const T& Fz) {
   return (2.0 * p.q3) * r / (1.0 + r * r);
 }
 
-/// d(BCD)/dFz at load Fz0: the k of the linear tyre, eq. (15) [1/rad].
+/// d(BCD)/dFz at load Fz0: the k of the linear tyre, eq. (15) [1/rad];
+/// 2 (q3 / q4) cos(2 atan r) / (1 + r^2) written, like slip_stiffness, as
+/// 2 (q3 / q4) (1 - r^2) / (1 + r^2)^2.
 inline double slip_stiffness_load_sensitivity(const TyreParameters& p, double Fz0) {
   const double r = Fz0 / p.q4;
-  return 2.0 * (p.q3 / p.q4) * std::cos(2.0 * std::atan(r)) / (1.0 + r * r);
+  return (2.0 * p.q3 / p.q4) * (1.0 - r * r) / ((1.0 + r * r) * (1.0 + r * r));
 }
 
 namespace detail {
@@ -106,9 +108,8 @@ inline SecantStiffness magic_formula_secant_stiffness_partials(const TyreParamet
   const double mu = friction_coefficient(p, Fz);
   const double D = mu * Fz;          // eq. (13)
   const double dD = p.q1 * Fz + mu;  // dD/dFz
-  const double r = Fz / p.q4;
-  const double BCD = (2.0 * p.q3) * r / (1.0 + r * r);  // eq. (14), as slip_stiffness
-  const double dBCD = (2.0 * p.q3 / p.q4) * (1.0 - r * r) / ((1.0 + r * r) * (1.0 + r * r));
+  const double BCD = slip_stiffness(p, Fz);                   // eq. (14)
+  const double dBCD = slip_stiffness_load_sensitivity(p, Fz);  // dBCD/dFz
   const double B = BCD / (p.C * D);
   const double dB = (dBCD * D - BCD * dD) / (p.C * D * D);
   const double x2 = B * B * s2;
