@@ -6,7 +6,10 @@
 
 #include <CLI/CLI.hpp>
 
+#include <atomic>
+#include <chrono>
 #include <memory>
+#include <mutex>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -97,10 +100,11 @@ void check_output_path_or_fail(const std::string& path);
 /// Refuses (kUsageError) a run whose output is one of its inputs or another of its outputs.
 void check_distinct_files(const std::vector<NamedFile>& inputs, const std::vector<NamedFile>& outputs);
 
-/// --vary KEY=START:STOP:N (repeatable) and --jobs N.
+/// --vary KEY=START:STOP:N (repeatable), --jobs N and --quiet.
 struct StudyArgs {
   std::vector<std::string> vary;
   int jobs = 0;
+  bool quiet = false;  ///< --quiet: no progress line, no line per curve
 };
 void add_study_options(CLI::App& app, StudyArgs& args);
 
@@ -121,19 +125,46 @@ Study make_study(const ModelArgs& model, const StudyArgs& args);
 /// "speed u = 20 m/s", "steer delta = 5 deg", "radius R = 35 m"
 std::string describe(const Manoeuvre& m);
 
-/// A progress bar on stderr, drawn only when stderr is a terminal.
+/// The progress line of a long run on stderr, e.g.
+///   sweep  1200/4000 curves  412/s  elapsed 0:02  ETA 0:06
+/// drawn only when stderr is a terminal and the run is not --quiet, first
+/// after 0.2 s and then redrawn in place at most five times a second.
+/// count() may be called from any thread; note() prints a line of its own
+/// (the progress line is cleared first and redrawn after), so a message and
+/// the progress line never share a line of the terminal.
 class Progress {
  public:
-  Progress(std::size_t total, const char* what);
+  Progress(std::size_t total, std::string what, std::string unit, bool quiet);
   ~Progress();
-  void step();
+  Progress(const Progress&) = delete;
+  Progress& operator=(const Progress&) = delete;
+
+  void count(std::size_t k = 1);
+  void note(const std::string& line);
+  /// Clears the progress line for good (the summary comes after it).
+  void finish();
+  /// Seconds since construction.
+  double elapsed() const;
+  std::size_t done() const { return done_.load(); }
+  bool drawing() const { return enabled_; }
 
  private:
+  void draw(std::chrono::steady_clock::time_point now);  // mutex_ held
+  void clear();                                          // mutex_ held
+
   std::size_t total_;
-  std::size_t done_ = 0;
-  const char* what_;
+  std::atomic<std::size_t> done_{0};
+  std::string what_;
+  std::string unit_;
   bool enabled_;
+  std::mutex mutex_;
+  std::chrono::steady_clock::time_point start_;
+  std::chrono::steady_clock::time_point next_draw_;
+  bool shown_ = false;
 };
+
+/// "0.84 s", "12.3 s", "3 min 05 s": a wall time for a summary line.
+std::string format_duration(double seconds);
 
 /// The whole text of an input file, at most 1 GiB (kIoError if it cannot be read).
 std::string read_text_file(const std::string& path);

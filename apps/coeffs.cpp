@@ -1,4 +1,4 @@
-// `cornering coeffs`: the derived quantities of the linear theory (MODEL.md section 6).
+// `cornering coeffs`: the derived quantities of the linear theory (docs/model.md section 6).
 #include "commands.hpp"
 
 #include "cornering/json.hpp"

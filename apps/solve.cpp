@@ -94,9 +94,9 @@ int run_solve(const SolveArgs& args) {
   }
   int failures = 0;
   int solved = 0;
-  Progress progress(n, "solve");
+  Progress progress(n, "solve", "variants", args.study.quiet);
   auto done = [&](std::size_t i) {
-    progress.step();
+    progress.count();
     VariantResult& result = results[i % results.size()];
     if (result.answers.empty()) return;  // not started: interrupted
     std::vector<std::string> extra;
@@ -113,7 +113,7 @@ int run_solve(const SolveArgs& args) {
       const Manoeuvre& man = mans[j / args.ay.size()];
       const double ay = args.ay[j % args.ay.size()];
       if (!r.summary.converged()) {
-        std::cerr << "cornering solve: " << r.summary.message << variant << "\n";
+        progress.note("cornering solve: " + r.summary.message + variant);
         if (json_format) failed.push_back({man, ay, r.summary.message, extra_values});
         ++failures;
       } else if (json_format ? write_steady_state(json, r.state, extra_values) : csv.solve_row(r.state, extra)) {
@@ -121,7 +121,7 @@ int run_solve(const SolveArgs& args) {
       } else {
         const std::string message = "at ay = " + format_double(r.state.ay) +
                                     " m/s^2 a reported value is not finite; the row is not written";
-        std::cerr << "cornering solve: " << message << "\n";
+        progress.note("cornering solve: " + message);
         if (json_format) failed.push_back({man, ay, message, extra_values});
         ++failures;
       }
@@ -135,6 +135,7 @@ int run_solve(const SolveArgs& args) {
     }
   };
   parallel_for(n, args.study.jobs, work, done);
+  progress.finish();
   if (json_format) {
     // The document is completed even with no row: its failures say why.
     json.end_array().key("failures").begin_array();
@@ -151,6 +152,15 @@ int run_solve(const SolveArgs& args) {
     out->write(json.take());
   }
   if (out) out->commit();  // rows that solved are kept, also when others failed
+  if (n > 1) {  // a study: one line that says how it went
+    const std::size_t started = n - skipped.load();
+    std::string summary = "cornering solve: " + std::to_string(solved) + " of " +
+                          std::to_string(started * mans.size() * args.ay.size()) + " steady states solved";
+    summary += " (" + std::to_string(started) + " variants)";
+    if (failures > 0) summary += "; " + std::to_string(failures) + " failed";
+    summary += "; " + format_duration(progress.elapsed());
+    std::cerr << summary << "\n";
+  }
   if (interrupt_flag().load()) {
     std::cerr << "cornering solve: interrupted; every steady state solved so far was written";
     if (skipped > 0) std::cerr << " (" << skipped.load() << " of " << n << " variants not started)";

@@ -9,6 +9,9 @@ namespace cornering::cli {
 
 namespace {
 
+/// Above this many curves a run reports only its incomplete curves, one line each.
+constexpr std::size_t kMaxCurveLines = 10;
+
 struct SweepArgs {
   ModelArgs model;
   ManoeuvreArgs manoeuvre;
@@ -68,12 +71,21 @@ int run_sweep_curves(const ModelArgs& model_args, const std::vector<Manoeuvre>& 
     std::string rows;
     std::string metrics;
     std::vector<std::string> summaries;
+    std::size_t points = 0;
+    std::size_t incomplete_curves = 0;
     bool incomplete = false;
     bool skipped = false;  // not started: interrupted before its turn
   };
   // A ring of results: parallel_for keeps at most this many variants in flight.
   std::vector<VariantResult> results(in_flight_limit(study_args.jobs));
-  Progress progress(n, "sweep");
+  // One line per curve only for a short run; a study or a long list of
+  // manoeuvres shows the progress line and reports its incomplete curves.
+  const std::size_t total_curves = n * mans.size();
+  const char* command = curves || !plot.empty() ? "sweep" : "metrics";
+  const bool line_per_curve = total_curves <= kMaxCurveLines && !study_args.quiet;
+  Progress progress(total_curves, command, "curves", study_args.quiet);
+  std::size_t points = 0;
+  std::size_t incomplete_curves = 0;
   // Rows stream into the output as variants finish (a temporary file, renamed
   // when complete), so a study of any size needs no copy of its whole CSV.
   CsvWriter csv(study.keys);
@@ -150,14 +162,18 @@ int run_sweep_curves(const ModelArgs& model_args, const std::vector<Manoeuvre>& 
           result.incomplete = true;
         }
       }
-      result.summaries.push_back(curve_summary(id, c, variant));
+      if (line_per_curve || !c.complete()) result.summaries.push_back(curve_summary(id, c, variant));
       result.incomplete = result.incomplete || !c.complete();
+      result.incomplete_curves += !c.complete();
+      result.points += c.points.size();
+      progress.count();
     }
     result.rows = rows.take();
   };
   auto done = [&](std::size_t i) {
-    progress.step();
     VariantResult& result = results[i % results.size()];
+    points += result.points;
+    incomplete_curves += result.incomplete_curves;
     if (out) out->write(result.rows);
     if (metrics_out && !result.metrics.empty()) {
       if (metrics->json) {
@@ -180,7 +196,7 @@ int run_sweep_curves(const ModelArgs& model_args, const std::vector<Manoeuvre>& 
     any_rows = any_rows || !result.rows.empty();
     if (!plot.empty()) text += result.rows;
     for (const std::string& line : result.summaries) {
-      if (!line.empty()) std::cerr << line << "\n";
+      if (!line.empty()) progress.note(line);
     }
     skipped += result.skipped;
     if (result.incomplete) {
@@ -202,6 +218,7 @@ int run_sweep_curves(const ModelArgs& model_args, const std::vector<Manoeuvre>& 
     result = VariantResult{};
   };
   parallel_for(n, study_args.jobs, work, done);
+  progress.finish();
 
   if (out) out->commit();
   if (metrics_out) {
@@ -214,6 +231,16 @@ int run_sweep_curves(const ModelArgs& model_args, const std::vector<Manoeuvre>& 
     std::cerr << "\n";
   }
   const bool interrupted = interrupt_flag().load();
+  if (!line_per_curve) {  // a study or a long run: one line that says how it went
+    std::string summary = std::string("cornering ") + command + ": " + std::to_string(total_curves - skipped * mans.size()) +
+                          (total_curves == 1 ? " curve" : " curves");
+    if (n > 1) summary += " of " + std::to_string(n - skipped) + " variants";
+    summary += ", " + std::to_string(points) + " points; ";
+    summary += incomplete_curves == 0 ? std::string(total_curves == 1 ? "complete" : "all complete")
+                                      : std::to_string(incomplete_curves) + " incomplete";
+    summary += "; " + format_duration(progress.elapsed());
+    std::cerr << summary << "\n";
+  }
   if (interrupted) {
     std::cerr << "cornering sweep: interrupted; every point solved so far was written";
     if (skipped > 0) std::cerr << " (" << skipped << " of " << n << " variants not started)";

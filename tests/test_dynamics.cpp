@@ -1,4 +1,4 @@
-// Equations of motion and stability (MODEL.md section 10): their equilibria
+// Equations of motion and stability (docs/model.md section 10): their equilibria
 // are the steady states, their eigenvalues match a finite-difference
 // Jacobian and the classical single-track results, the verdict converges as
 // the wheels' inertia goes to zero, and `stable` changes at a located event.
@@ -147,7 +147,7 @@ TEST_CASE("dynamics: the exact Jacobian equals central differences through the l
 
 TEST_CASE("dynamics: open differential, linear tyres, small ay: the single-track model's results", "[dynamics]") {
   // The 2-DOF bicycle model in (v, r) with axle cornering stiffnesses 2 C1,
-  // 2 C2 (MODEL.md section 6): det = (Cf Cr l^2 / (m J u^2)) (1 + K0 u^2 / l),
+  // 2 C2 (docs/model.md section 6): det = (Cf Cr l^2 / (m J u^2)) (1 + K0 u^2 / l),
   // wn^2 = det, 2 zeta wn = (Cf + Cr)/(m u) + (a1^2 Cf + a2^2 Cr)/(J u).
   // The speed mode is slow; the wheel modes are fast, but each rear wheel's
   // own spin lets a yaw rate change its slip (a yaw damping, eq. (25)'s A)

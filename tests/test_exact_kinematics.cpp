@@ -1,4 +1,4 @@
-// Exact slips (MODEL.md section 11) and the tyre-property-file car: the
+// Exact slips (docs/model.md section 11) and the tyre-property-file car: the
 // exact equilibrium checked wheel by wheel with the public tyre evaluation,
 // exact and linearised slips agreeing to first order, and the second bundled
 // car followed through its fold on every manoeuvre and differential.

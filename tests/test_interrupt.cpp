@@ -86,14 +86,9 @@ TEST_CASE("an interrupted sweep writes every point solved so far and exits 130",
     Child child({"sweep", "--speed", "10,15,20,25,30", "--vary", "body.mass=1000:1500:400", "--vary",
                  "rear_axle.roll_stiffness=20000:40000:10", "--jobs", "1", "-o", csv_path},
                 err_path);
-    // Wait at least 0.3 s, and until the first variant is done (so the signal
-    // handlers are in place and some points are solved).
-    const auto started = std::chrono::steady_clock::now();
-    std::this_thread::sleep_for(std::chrono::milliseconds(300));
-    while (test::read_file(err_path).find("curve ") == std::string::npos) {
-      REQUIRE(std::chrono::steady_clock::now() - started < std::chrono::seconds(120));
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    }
+    // A study reports no line per curve, so wait long enough for the signal
+    // handlers to be in place and some variants (a few ms each) to be solved.
+    std::this_thread::sleep_for(std::chrono::milliseconds(1500));
     child.signal(sig);
     const std::optional<int> status = child.wait(std::chrono::seconds(60));
     REQUIRE(status.has_value());  // it stops within a curve point, not at the end of the study

@@ -1,4 +1,4 @@
-// The limited-slip differential (MODEL.md section 9): the steady states on
+// The limited-slip differential (docs/model.md section 9): the steady states on
 // the right branch, the switches between stuck and slipping located exactly,
 // and the two ends of the family: open and locked.
 #include "support.hpp"

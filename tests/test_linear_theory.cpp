@@ -1,4 +1,4 @@
-// The linear-tyre theory of the paper's section 3 (MODEL.md section 6): closed
+// The linear-tyre theory of the paper's section 3 (docs/model.md section 6): closed
 // forms checked on solved steady states.
 #include "support.hpp"
 

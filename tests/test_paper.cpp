@@ -1,4 +1,4 @@
-// Statements of the paper (MODEL.md section 8), checked on the solved model.
+// Statements of the paper (docs/model.md section 8), checked on the solved model.
 #include "support.hpp"
 
 using namespace cornering;

@@ -1,4 +1,4 @@
-// Tyre models, MODEL.md section 4.
+// Tyre models, docs/model.md section 4.
 #include "support.hpp"
 
 using namespace cornering;

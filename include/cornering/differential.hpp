@@ -1,5 +1,5 @@
 // Differentials: which one couples the rear (driven) wheels, with its
-// parameters (MODEL.md sections 3 and 9).
+// parameters (docs/model.md sections 3 and 9).
 //
 // The policies that turn a differential into equations (how many spin
 // unknowns, which extra equations, which regimes) are one file each in
@@ -27,7 +27,7 @@ inline std::string_view to_string(Differential d) {
   return "?";
 }
 
-/// A limited-slip differential (MODEL.md section 9): one law for a viscous
+/// A limited-slip differential (docs/model.md section 9): one law for a viscous
 /// coupling (c), a preloaded clutch pack (T0) and a torque-sensing gear
 /// differential (the torque-bias ratio): the locking torque
 /// Td = T21 - T22 = c dw + Tf, with the clutch stuck (dw = 0, |Tf| <= Tcap) or

@@ -1,4 +1,4 @@
-// Closed forms of the linear-tyre theory, MODEL.md section 6 (paper section 3).
+// Closed forms of the linear-tyre theory, docs/model.md section 6 (paper section 3).
 //
 // Used by the tests as an independent computation to check the solved model
 // against, and (internal/linear_estimate.hpp) for the solver's initial guess.

@@ -1,4 +1,4 @@
-// The three classical steady-state manoeuvres, MODEL.md section 7.
+// The three classical steady-state manoeuvres, docs/model.md section 7.
 //
 // Each holds one quantity and leaves the lateral acceleration ay as the free
 // parameter: constant speed holds u, constant steer holds delta, constant

@@ -18,7 +18,7 @@ namespace detail {
 struct AxleTyres;
 }
 
-/// How a steady state is judged stable (MODEL.md section 10).
+/// How a steady state is judged stable (docs/model.md section 10).
 enum class StabilityCriterion {
   /// The equations of motion linearised with the steer angle and the drive
   /// torque held (the driver holds wheel and throttle): every eigenvalue has a
@@ -30,7 +30,7 @@ enum class StabilityCriterion {
   spin_held,
 };
 
-/// How the tyres' slips follow from the motion (MODEL.md sections 3 and 11).
+/// How the tyres' slips follow from the motion (docs/model.md sections 3 and 11).
 enum class SlipKinematics {
   /// The paper's linearised slips, eq. (9), small angles (sin delta = delta).
   linear,

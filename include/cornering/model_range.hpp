@@ -6,7 +6,7 @@
 
 namespace cornering {
 
-/// The states the model describes: small angles and slips (MODEL.md sections
+/// The states the model describes: small angles and slips (docs/model.md sections
 /// 1 and 3). A steady state outside them is not reported as a solution, and a
 /// curve that would leave them ends there, saying which bound.
 struct ModelRange {

@@ -1,4 +1,4 @@
-// Transient simulation: the equations of motion (MODEL.md section 10)
+// Transient simulation: the equations of motion (docs/model.md section 10)
 // integrated by SUNDIALS CVODE (BDF, the exact AD Jacobian), with simple
 // driver models, for the standard tests of ISO 4138 (steady-state circular
 // driving: slow ramps) and ISO 7401 (step steer).

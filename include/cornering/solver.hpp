@@ -77,7 +77,7 @@ class SteadyStateSolver {
   SteadyStateSolver& operator=(SteadyStateSolver&&) noexcept;
 
   /// The steady state at lateral acceleration ay [m/s^2] by Newton from the
-  /// linear theory (MODEL.md section 6): full Newton first, a line search if
+  /// linear theory (docs/model.md section 6): full Newton first, a line search if
   /// needed.
   SolveResult solve(double ay);
   /// Warm solve from a nearby state: Newton only (the guess chooses the root).

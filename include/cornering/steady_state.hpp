@@ -28,7 +28,7 @@ struct SteadyState {
   double Fz11 = 0.0, Fz12 = 0.0, Fz21 = 0.0, Fz22 = 0.0;  ///< vertical loads, eq. (18) [N]
   /// The handling-diagram ordinate delta - l rho = alpha1 - alpha2 (eq. (31)) [rad].
   double delta_minus_l_rho = 0.0;
-  /// The drive torque that holds the state, T = Fx2 R2 [N m] (MODEL.md section 9).
+  /// The drive torque that holds the state, T = Fx2 R2 [N m] (docs/model.md section 9).
   double T = 0.0;
   /// The locking torque Td = T21 - T22 = (Fx21 - Fx22) R2 [N m]: > 0 when the
   /// left wheel gets more torque; 0 with an open differential.
@@ -42,7 +42,7 @@ struct SteadyState {
   std::string_view tyre_limit;
   /// Asymptotically stable: every eigenvalue of the equations of motion
   /// linearised with the steer angle and the drive torque held has a negative
-  /// real part (MODEL.md section 10; ModelOptions::stability).
+  /// real part (docs/model.md section 10; ModelOptions::stability).
   bool stable = false;
   /// The largest real part of those eigenvalues [1/s]; NaN where the
   /// equations of motion are singular (u = 0, the start of a constant-steer or

@@ -21,7 +21,7 @@ enum class MagicFormulaVersion { mf52, mf61, mf62 };
 std::string_view to_string(MagicFormulaVersion version);
 
 /// The side of the vehicle a file's coefficients describe ([MODEL] TYRESIDE).
-/// A tyre on the other side is the mirror image (MODEL.md section 11).
+/// A tyre on the other side is the mirror image (docs/model.md section 11).
 enum class TyreSide { left, right };
 
 /// One limit of the validity range of a fit. `given` is false when the file

@@ -90,7 +90,7 @@ inline double slip_stiffness_load_sensitivity(const TyreParameters& p, double Fz
   return (2.0 * p.q3 / p.q4) * (1.0 - r * r) / ((1.0 + r * r) * (1.0 + r * r));
 }
 
-/// What the linear theory (MODEL.md section 6) needs of a tyre at a load: the
+/// What the linear theory (docs/model.md section 6) needs of a tyre at a load: the
 /// slip stiffnesses (positive, N/rad and N) and their derivatives with the load.
 /// For the isotropic Magic Formula lateral and longitudinal are one C0 and k.
 struct SlipStiffness {
@@ -109,7 +109,7 @@ SlipStiffness slip_stiffness(const TyreSpec& tyre, double Fz);
 double peak_friction(const TyreSpec& tyre, double Fz);
 
 /// One evaluation of a tyre at given inputs, in the ISO-W axes of the wheel
-/// (x forward, z down, y to the left: alpha > 0 gives Fy < 0 on the side the
+/// (x forward, y to the left, z up: alpha > 0 gives Fy < 0 on the side the
 /// data describe). SI units, radians.
 struct TyreEvaluation {
   double Fz = 0.0, kappa = 0.0, alpha = 0.0, gamma = 0.0, Vx = 0.0;  ///< the inputs

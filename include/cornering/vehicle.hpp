@@ -1,5 +1,5 @@
 // Vehicle parameters, exactly the keys of a vehicle file (data/vehicles/*.toml),
-// and the derived quantities of MODEL.md sections 5 and 6.
+// and the derived quantities of docs/model.md sections 5 and 6.
 //
 // Units are SI throughout: kg, m, s, N, rad.
 #pragma once
@@ -28,7 +28,7 @@ struct AxleParameters {
   double roll_stiffness = 0.0;      ///< k [N m/rad]
   double rolling_radius = 0.0;      ///< R [m], defines xi = omega R / u - 1, eq. (7)
   /// Jw [kg m^2]: polar inertia of one wheel with its half-shaft (rear axle
-  /// only: the equations of motion, MODEL.md section 10).
+  /// only: the equations of motion, docs/model.md section 10).
   double spin_inertia = 0.0;
 };
 
@@ -49,7 +49,7 @@ struct Vehicle {
   TyreSpec rear_tyre;
 };
 
-/// Quantities derived from the parameters (MODEL.md sections 4-6).
+/// Quantities derived from the parameters (docs/model.md sections 4-6).
 /// Index 1 is the front axle, 2 the rear.
 struct DerivedQuantities {
   double l = 0.0;        ///< wheelbase a1 + a2 [m]

@@ -1,4 +1,4 @@
-// The limited-slip differential, MODEL.md section 9 (internal).
+// The limited-slip differential, docs/model.md section 9 (internal).
 //
 //   Td = c dw + Tf,  Tcap = T0 + kappa |T|,
 //   clutch stuck    (dw = 0):  |Tf| <= Tcap      (the wheels turn together)

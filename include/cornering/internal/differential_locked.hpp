@@ -1,4 +1,4 @@
-// The locked differential, MODEL.md section 3 (internal): one rear axle spin,
+// The locked differential, docs/model.md section 3 (internal): one rear axle spin,
 // xi21 = xi22 = xi; no extra equation; one regime.
 #pragma once
 

@@ -1,4 +1,4 @@
-// The open differential, MODEL.md section 3 (internal): each rear wheel spins
+// The open differential, docs/model.md section 3 (internal): each rear wheel spins
 // freely and the traction forces are equal, Fx21 = Fx22; one regime.
 #pragma once
 
@@ -30,7 +30,7 @@ struct OpenDifferential : SingleRegime {
     const Vehicle& v = model.vehicle();
     F[0] = (f.Fx21 - f.Fx22) / (v.body.mass * v.gravity);
   }
-  /// The locking torque Td = T21 - T22 in motion: none (MODEL.md section 10).
+  /// The locking torque Td = T21 - T22 in motion: none (docs/model.md section 10).
   template <class T>
   static T locking_torque(const Model&, int /*regime*/, const Kinematics<T>&, const Forces<T>&, const T&, const T&,
                           const T&) {

@@ -1,4 +1,4 @@
-// The equations of motion, MODEL.md section 10 (internal): eq. (2) with its
+// The equations of motion, docs/model.md section 10 (internal): eq. (2) with its
 // time derivatives and the rear wheels' spin, on the same tyre and
 // differential seams as the steady state.
 //
@@ -174,7 +174,7 @@ struct Motion {
 };
 
 /// What the eigenvalues of the linearised equations of motion say about a
-/// steady state (MODEL.md section 10).
+/// steady state (docs/model.md section 10).
 struct Eigenanalysis {
   bool valid = false;       ///< false where the equations of motion are singular (u = 0) or at a limit
   bool stable = false;      ///< every eigenvalue has a negative real part

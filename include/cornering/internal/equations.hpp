@@ -1,4 +1,4 @@
-// The steady-state equations in regular variables, MODEL.md sections 2-5
+// The steady-state equations in regular variables, docs/model.md sections 2-5
 // (internal).
 //
 // Kinematics -> slips (9) -> loads (16)-(18) -> tyre forces through the tyre
@@ -18,7 +18,7 @@
 
 namespace cornering::detail {
 
-/// The motion in regular variables (MODEL.md section 1). Nothing divides by u.
+/// The motion in regular variables (docs/model.md section 1). Nothing divides by u.
 template <class T>
 struct Kinematics {
   T u2;     ///< u^2, forward speed squared [m^2/s^2]
@@ -106,7 +106,7 @@ Feasibility evaluate_forces(const Model& model, const Kinematics<T>& k, Forces<T
     return limit;
   }
 
-  // The linearised slips of eq. (9) as the tyres' ISO-W inputs (MODEL.md
+  // The linearised slips of eq. (9) as the tyres' ISO-W inputs (docs/model.md
   // section 11): kappa = -sigma_x, alpha = sigma_y; front wheels roll freely.
   out.Fx11 = T(0.0);  // free-rolling front wheels; their Fy's x component is -Fy1 delta in eq. (2)
   out.Fx12 = T(0.0);
@@ -146,7 +146,7 @@ Feasibility evaluate_forces(const Model& model, const Kinematics<T>& k, Forces<T
   return {};
 }
 
-/// The same with the exact slips (MODEL.md section 11): each wheel's centre
+/// The same with the exact slips (docs/model.md section 11): each wheel's centre
 /// velocity over u in body axes, (1 - rho y, beta + rho x) at (x, y) =
 /// (a1 | -a2, +-t/2), turned by delta at the front; slip angle
 /// atan(Vyw / Vxw) (ISO-W), longitudinal slip (omega R2 - Vxw)/Vxw at the rear
@@ -233,7 +233,7 @@ Feasibility evaluate_forces_exact(const Model& model, const Kinematics<T>& k, Fo
 }
 
 /// The resultant of the tyre forces and the drag on the body, in body axes at
-/// the centre of mass: the right-hand sides of eq. (2) (MODEL.md sections 2
+/// the centre of mass: the right-hand sides of eq. (2) (docs/model.md sections 2
 /// and 10). The yaw moment takes Mz2 from the kinematics (an unknown solved
 /// with eq. (4) in steady state, the algebraic loop's value in motion).
 template <class T>
@@ -246,7 +246,7 @@ struct BodyForces {
 template <class T>
 BodyForces<T> body_forces(const Model& model, const Kinematics<T>& k, const Forces<T>& f) {
   const Vehicle& v = model.vehicle();
-  if (model.exact_kinematics()) {  // every wheel's body-axis force at its place (MODEL.md section 11)
+  if (model.exact_kinematics()) {  // every wheel's body-axis force at its place (docs/model.md section 11)
     const T Fx1 = f.Fx11 + f.Fx12;
     return {T(f.Fx2() + Fx1 - (v.body.drag_area / 2.0) * k.u2), T(f.Fy1() + f.Fy2()),
             T(f.Fy1() * v.body.cg_to_front_axle - f.Fy2() * v.body.cg_to_rear_axle -

@@ -1,5 +1,5 @@
 // The solver's initial guess: the steady state of the paper's approximate
-// linear model, MODEL.md section 6, eqs. (24)-(31) (internal).
+// linear model, docs/model.md section 6, eqs. (24)-(31) (internal).
 #pragma once
 
 #include "cornering/internal/equations.hpp"

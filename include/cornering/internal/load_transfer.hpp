@@ -1,4 +1,4 @@
-// Vertical loads in steady-state cornering, MODEL.md section 5, eqs. (16)-(18).
+// Vertical loads in steady-state cornering, docs/model.md section 5, eqs. (16)-(18).
 //
 // With a locked differential the lateral load transfer depends on the yaw
 // moment Mz2 of the rear longitudinal forces as well as on ay. The paper's

@@ -363,7 +363,7 @@ MagicFormulaForces<T> forces_own_side(const MagicFormulaCoefficients& p, const T
 /// wheel-centre forward speed Vx [m/s] (> 0), inflation pressure [Pa].
 /// `mirrored`: the tyre is on the other side from the file's TYRESIDE, so it is
 /// the mirror image: Fy(alpha, gamma) -> -Fy(-alpha, -gamma), Mz likewise, Fx
-/// unchanged (MODEL.md section 11). Nothing is clipped to the file's limits.
+/// unchanged (docs/model.md section 11). Nothing is clipped to the file's limits.
 template <class T>
 MagicFormulaForces<T> magic_formula_forces(const MagicFormulaCoefficients& p, const T& kappa, const T& alpha,
                                            const T& Fz, double gamma, double Vx, double pressure, bool mirrored) {

@@ -1,4 +1,4 @@
-// The paper's isotropic Magic Formula tyre, MODEL.md section 4, eqs. (10)-(14).
+// The paper's isotropic Magic Formula tyre, docs/model.md section 4, eqs. (10)-(14).
 //
 // An isotropic tyre gives a tangential force of modulus Ft(|sigma|, Fz) opposite
 // to the theoretical slip sigma, so it is described by its secant stiffness

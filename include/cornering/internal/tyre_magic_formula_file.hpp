@@ -1,5 +1,5 @@
 // A Magic Formula 5.2 / 6.1 / 6.2 tyre from a tyre property file (.tir),
-// MODEL.md section 11 (internal): combined-slip Fx, Fy in ISO-W axes from
+// docs/model.md section 11 (internal): combined-slip Fx, Fy in ISO-W axes from
 // (kappa, alpha, Fz, gamma, Vx), evaluated in doubles with its exact partial
 // derivatives (magic_formula.hpp, a Dual<3> over kappa, alpha, Fz) and
 // chained into the AD scalar once. A wheel on the other side from the file's

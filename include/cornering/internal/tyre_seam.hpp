@@ -11,7 +11,7 @@
 //   check_load(Fz)      whether the model is valid at that load (a wheel
 //                       that would lift, a tyre with no friction left);
 //   slip_stiffness(Fz)  what the linear theory needs, and friction(Fz).
-// How the model's slips and signs map onto the tyre's inputs is MODEL.md
+// How the model's slips and signs map onto the tyre's inputs is docs/model.md
 // section 11: with the linearised slips kappa = -sigma_x, alpha = sigma_y.
 #pragma once
 
