@@ -126,12 +126,12 @@ int run_paper(const PaperArgs& args) {
   std::vector<std::string> texts(figs.size());
   std::vector<int> dropped(figs.size(), 0);
   parallel_for(figs.size(), threads, [&](std::size_t f, int) {
-    CsvWriter csv({"tyre"});
+    CsvWriter csv;
     csv.curve_header();
     int id = 0;
     for (const std::size_t i : figure_curves[f]) {
-      const std::vector<std::string> extra = {std::string(to_string(jobs[i].tyre))};
-      for (const CurvePoint& p : curves[i].points) dropped[f] += !csv.curve_row(id, p, extra);
+      csv.label_curves(Model(car, {jobs[i].tyre}));
+      for (const CurvePoint& p : curves[i].points) dropped[f] += !csv.curve_row(id, p);
       ++id;
     }
     texts[f] = csv.take();

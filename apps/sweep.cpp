@@ -137,6 +137,7 @@ int run_sweep_curves(const ModelArgs& model_args, const std::vector<Manoeuvre>& 
     }
     CurveTracer tracer(model, o);
     CsvWriter rows(study.keys);
+    rows.label_curves(model);
     {
       std::lock_guard<std::mutex> lock(spare_mutex);
       if (!spare.empty()) {

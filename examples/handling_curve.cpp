@@ -17,6 +17,7 @@ int main() {
 
   cornering::CsvWriter csv;
   csv.curve_header();
+  csv.label_curves(model);  // the vehicle, differential and tyre columns
   for (const cornering::CurvePoint& p : curve.points) csv.curve_row(0, p);
   std::cout << csv.text();
 

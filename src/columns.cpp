@@ -113,6 +113,7 @@ std::vector<std::string_view> curve_columns() {
   std::vector<std::string_view> names = {"curve"};
   for (const Column<S>& c : steady_state_columns()) names.push_back(c.name);
   for (const Column<P>& c : curve_point_columns()) names.push_back(c.name);
+  for (std::string_view c : {"vehicle", "differential", "tyre"}) names.push_back(c);
   return names;
 }
 
@@ -121,6 +122,9 @@ const ColumnInfo* find_column(std::string_view name) {
     std::vector<ColumnInfo> v = {{"curve", "", "the curve's number in the run"}};
     for (const Column<S>& c : steady_state_columns()) v.push_back({c.name, c.unit, c.meaning});
     for (const Column<P>& c : curve_point_columns()) v.push_back({c.name, c.unit, c.meaning});
+    v.push_back({"vehicle", "", "the vehicle file's name"});
+    v.push_back({"differential", "", "locked, open or limited-slip"});
+    v.push_back({"tyre", "", "the tyre model (with a tyre property file's name)"});
     for (const Column<SimulationSample>& c : simulation_columns()) {
       bool known = false;
       for (const ColumnInfo& i : v) known = known || i.name == c.name;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <filesystem>
 
 namespace cornering {
 
@@ -45,6 +46,48 @@ constexpr std::size_t kFieldBytes = 32;
 }  // namespace
 
 CsvWriter::CsvWriter(std::vector<std::string> extra_columns) : extra_columns_(std::move(extra_columns)) {}
+
+namespace {
+
+/// A text field as RFC 4180 wants it: quoted when it holds a comma or a
+/// quote (a quote doubled); a control character, which no reader expects in a
+/// field, is written as '?'.
+std::string csv_text_field(std::string_view text) {
+  std::string field;
+  bool quote = false;
+  for (char c : text) {
+    const unsigned char u = static_cast<unsigned char>(c);
+    if (u < 0x20 || u == 0x7f) {
+      field += '?';
+    } else {
+      quote = quote || c == ',' || c == '"';
+      field += c;
+      if (c == '"') field += '"';
+    }
+  }
+  return quote ? '"' + field + '"' : field;
+}
+
+std::string tyre_label(const Model& model) {
+  std::string label(to_string(model.tyre()));
+  if (model.tyre() != TyreModel::magic_formula) return label;
+  const Vehicle& v = model.vehicle();
+  auto file = [](const TyreSpec& t) {
+    return t.kind == TyreKind::property_file ? std::filesystem::path(t.property_file).filename().string()
+                                             : std::string("isotropic");
+  };
+  if (v.front_tyre.kind != TyreKind::property_file && v.rear_tyre.kind != TyreKind::property_file) return label;
+  const std::string front = file(v.front_tyre);
+  const std::string rear = file(v.rear_tyre);
+  return label + " " + (front == rear ? front : front + "/" + rear);
+}
+
+}  // namespace
+
+void CsvWriter::label_curves(const Model& model) {
+  labels_ = ',' + csv_text_field(model.vehicle().name) + ',' +
+            csv_text_field(to_string(model.differential())) + ',' + csv_text_field(tyre_label(model));
+}
 
 void CsvWriter::header(const std::vector<std::string_view>& columns) {
   bool first = true;
@@ -129,6 +172,7 @@ bool CsvWriter::curve_row(int curve, const CurvePoint& p, const std::vector<std:
     return false;
   }
   text_.append(row, at);
+  text_ += labels_;
   if (!extra_fields(extra)) {
     text_.resize(mark);
     return false;

@@ -314,11 +314,12 @@ CurveTable read_curve_table(std::string_view text, const std::string& y_option) 
     }
   }
   const int c_point = column("point"), c_man = column("manoeuvre"), c_held = column("held"), c_tyre = column("tyre");
-  // Study columns: whatever follows `point`, but the tyre.
+  const int c_vehicle = column("vehicle"), c_differential = column("differential");
+  // Study columns: whatever follows `point`, but the model's labels.
   std::vector<int> c_study;
   if (c_point >= 0) {
     for (int i = c_point + 1; i < static_cast<int>(header.size()); ++i) {
-      if (i != c_tyre) c_study.push_back(i);
+      if (i != c_tyre && i != c_vehicle && i != c_differential) c_study.push_back(i);
     }
   }
 
@@ -378,6 +379,12 @@ CurveTable read_curve_table(std::string_view text, const std::string& y_option) 
     }
   }
   if (table.series.empty()) bad_input("the CSV holds no curve");
+  // The tyre in the legend only where the curves' tyres differ (the paper's figures).
+  bool one_tyre = true;
+  for (const PlotSeries& s : table.series) one_tyre = one_tyre && s.tyre == table.series.front().tyre;
+  if (one_tyre) {
+    for (PlotSeries& s : table.series) s.title = s.base;
+  }
   std::size_t numbers = 0;
   for (const PlotSeries& s : table.series) numbers += s.points.size();
   if (numbers == 0) bad_input("the column \"" + printable_line(y.column) + "\" holds no number to draw");

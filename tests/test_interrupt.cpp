@@ -128,7 +128,7 @@ TEST_CASE("an interrupted sweep writes every point solved so far and exits 130",
       for (std::size_t k = 0; k < row.size(); ++k) {
         if (header[k] == "manoeuvre" || header[k] == "point" || header[k] == "understeer_gradient" ||
             header[k] == "wn" || header[k] == "zeta" || header[k] == "eig_max_re" || header[k] == "clutch" ||
-            header[k] == "tyre_limit") {
+            header[k] == "tyre_limit" || header[k] == "vehicle" || header[k] == "differential" || header[k] == "tyre") {
           continue;  // text, or empty where not defined
         }
         CAPTURE(header[k], row[k]);

@@ -328,6 +328,44 @@ TEST_CASE("plot: several CSVs in one picture, told apart by --label, clutch swit
   CHECK(test::read_file(dir.file("m.svg")).find("Mz2 [N m]: u = 20 m/s") != std::string::npos);
 }
 
+TEST_CASE("sweep: every CSV names its vehicle, differential and tyre, so concatenated files stay readable", "[plot]") {
+  test::TempDir dir;
+  const test::CliResult open = test::run_cli({"sweep", "--speed", "20", "--differential", "open"});
+  const test::CliResult linear = test::run_cli(
+      {"sweep", "--speed", "20", "--tyre", "linear", "--set", "name=my car, \"v2\"", "--vary", "body.mass=1100:1300:2"});
+  REQUIRE(open.exit_code == 0);
+  REQUIRE(linear.exit_code == 0);
+  const test::Csv a = test::parse_csv(open.out);
+  CHECK(a.header[a.header.size() - 3] == "vehicle");
+  CHECK(a.header[a.header.size() - 2] == "differential");
+  CHECK(a.header.back() == "tyre");
+  for (const auto& row : a.rows) {
+    REQUIRE(row.size() == a.header.size());
+    CHECK(row[a.column("vehicle")] == "compact-rwd");
+    CHECK(row[a.column("differential")] == "open");
+    CHECK(row[a.column("tyre")] == "magic-formula");
+  }
+  // A name with a comma and quotes is one RFC 4180 field; the varied key follows the labels.
+  const std::string first_row = linear.out.substr(linear.out.find('\n') + 1);
+  CHECK(first_row.find(",\"my car, \"\"v2\"\"\",locked,linear,1100\n") != std::string::npos);
+  CHECK(linear.out.substr(0, linear.out.find('\n')).find(",point,vehicle,differential,tyre,body.mass") !=
+        std::string::npos);
+  // The property-file car names its file.
+  const test::CliResult tir = test::run_cli({"sweep", "--speed", "20", "--ay-max", "2", "--vehicle",
+                                             test::data_file("vehicles/sports_rwd_mf61.toml")});
+  REQUIRE(tir.exit_code == 0);
+  const test::Csv t = test::parse_csv(tir.out);
+  CHECK(t.rows.front()[t.column("tyre")].rfind("magic-formula ", 0) == 0);
+  CHECK(t.rows.front()[t.column("tyre")].find(".tir") != std::string::npos);
+  // Both files in one picture: the labels are not study columns, the legend is not cluttered by them.
+  const std::string both = dir.write("both.csv", open.out);
+  const test::CliResult r = test::run_cli({"plot", both, "-o", dir.file("b.svg")});
+  CHECK(r.exit_code == 0);
+  const std::string svg = test::read_file(dir.file("b.svg"));
+  CHECK(svg.find("vehicle = ") == std::string::npos);
+  CHECK(svg.find("(magic-formula)") == std::string::npos);
+}
+
 TEST_CASE("plot: a file's label survives a long legend entry, and a given title keeps the entries whole", "[plot]") {
   using namespace cornering;
   const std::string key = "a_rather_long_study_key_name_that_fills_the_entry";

@@ -5,6 +5,7 @@
 #pragma once
 
 #include "cornering/columns.hpp"
+#include "cornering/model.hpp"
 #include "cornering/text.hpp"
 
 #include <string>
@@ -25,6 +26,11 @@ class CsvWriter {
   void curve_header();
   /// A steady-state row; false (and nothing written) if a value is not finite.
   bool solve_row(const SteadyState& s, const std::vector<std::string>& extra = {});
+  /// The vehicle, differential and tyre columns of the curve rows that
+  /// follow (empty until set): the vehicle's name, the differential and the
+  /// tyre model as the command line spells them, a tyre property file by its
+  /// file name ("magic-formula front.tir/rear.tir").
+  void label_curves(const Model& model);
   /// A curve row; the understeer gradient is written empty at a fold.
   bool curve_row(int curve, const CurvePoint& p, const std::vector<std::string>& extra = {});
   /// The header and a row of a simulated run's time history.
@@ -48,6 +54,7 @@ class CsvWriter {
   bool extra_fields(const std::vector<std::string>& extra);
 
   std::vector<std::string> extra_columns_;
+  std::string labels_ = ",,,";  // the vehicle, differential and tyre fields, each after its comma
   std::string text_;
 };
 
