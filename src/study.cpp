@@ -51,7 +51,8 @@ VaryRange parse_vary(const std::string& text) {
     throw std::invalid_argument("--vary " + text + ": N = 1 needs START = STOP");
   }
   r.count = count;
-  const std::vector<std::string> keys = vehicle_keys();
+  std::vector<std::string> keys = vehicle_keys();
+  for (std::string& k : derived_vehicle_keys()) keys.push_back(std::move(k));
   if (std::find(keys.begin(), keys.end(), r.key) == keys.end()) {
     throw std::invalid_argument("--vary " + text + ": unknown vehicle key " + r.key);
   }

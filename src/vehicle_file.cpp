@@ -164,6 +164,41 @@ const KeySpec kSchema[] = {
 
 #undef CORNERING_FIELD
 
+/// A key no file holds (derived_vehicle_keys): its spec, for the messages and
+/// the range, and how it moves the file's keys.
+struct DerivedKey {
+  KeySpec spec;
+  void (*apply)(Vehicle&, double);
+  double (*value)(const Vehicle&);
+};
+
+const DerivedKey kDerived[] = {
+    {{"body.wheelbase", Kind::number, "wheelbase l = a1 + a2 [m] (both axles move, the weight distribution a2/l kept)",
+      positive, nullptr},
+     [](Vehicle& v, double l) {
+       const double f = v.body.cg_to_rear_axle / (v.body.cg_to_front_axle + v.body.cg_to_rear_axle);
+       v.body.cg_to_front_axle = (1.0 - f) * l;
+       v.body.cg_to_rear_axle = f * l;
+     },
+     [](const Vehicle& v) { return v.body.cg_to_front_axle + v.body.cg_to_rear_axle; }},
+    {{"body.front_weight_fraction", Kind::number,
+      "static front weight fraction a2/l [-] (the centre of mass moves, the wheelbase kept)", Range{0.0, true, 1.0, true},
+      nullptr},
+     [](Vehicle& v, double f) {
+       const double l = v.body.cg_to_front_axle + v.body.cg_to_rear_axle;
+       v.body.cg_to_front_axle = (1.0 - f) * l;
+       v.body.cg_to_rear_axle = f * l;
+     },
+     [](const Vehicle& v) { return v.body.cg_to_rear_axle / (v.body.cg_to_front_axle + v.body.cg_to_rear_axle); }},
+};
+
+const DerivedKey* find_derived(std::string_view key) {
+  for (const DerivedKey& d : kDerived) {
+    if (key == d.spec.key) return &d;
+  }
+  return nullptr;
+}
+
 const char* const kSections[] = {"body",       "front_axle", "rear_axle",   "drivetrain",
                                  "limited_slip", "front_tyre", "rear_tyre"};
 
@@ -501,6 +536,7 @@ void assign_text(Vehicle& v, const KeySpec& s, const std::string& value, const s
     const auto at = lines ? lines->find(s.key) : LineMap::const_iterator{};
     const bool from_command_line = lines && at != lines->end() && at->second.first < 0;
     if (path.is_relative() && !from_command_line) path = std::filesystem::path(source).parent_path() / path;
+    tyre.property_path = path.string();
     try {
       tyre.property = std::make_shared<const MagicFormulaCoefficients>(read_tir_file(path.string()));
     } catch (const TirFileError& e) {
@@ -688,8 +724,17 @@ Vehicle parse_vehicle(std::string_view text, const std::string& source, const st
     throw VehicleFileError(source, "", "TOML syntax error: " + std::string(e.description()),
                            static_cast<int>(e.source().begin.line), static_cast<int>(e.source().begin.column));
   }
-  for (const KeyOverride& o : overrides) apply_override(root, o);
-  return from_table(root, source, overrides);
+  // The derived keys move the file's keys once those are read.
+  std::vector<KeyOverride> derived;
+  for (const KeyOverride& o : overrides) {
+    if (find_derived(o.first)) {
+      derived.push_back(o);
+    } else {
+      apply_override(root, o);
+    }
+  }
+  Vehicle v = from_table(root, source, overrides);
+  return derived.empty() ? v : apply_overrides(v, derived, source, "--set");
 }
 
 Vehicle read_vehicle_file(const std::string& path, const std::vector<KeyOverride>& overrides) {
@@ -716,7 +761,8 @@ Vehicle apply_overrides(const Vehicle& base, const std::vector<KeyOverride>& ove
                         const char* option) {
   Vehicle v = base;
   LineMap lines;
-  for (const KeyOverride& o : overrides) {
+  for (const KeyOverride& o : overrides) {  // the file's keys first, then the derived ones
+    if (find_derived(o.first)) continue;
     const KeySpec& spec = override_spec(o, option);
     if (in_optional_table(spec) && !v.has_limited_slip) {
       throw VehicleFileError(std::string(option) + " " + o.first + "=" + o.second, o.first,
@@ -738,6 +784,12 @@ Vehicle apply_overrides(const Vehicle& base, const std::vector<KeyOverride>& ove
       *spec.field(v) = override_number(spec, o, option);
     }
   }
+  for (const KeyOverride& o : overrides) {
+    if (const DerivedKey* d = find_derived(o.first)) {
+      d->apply(v, override_number(d->spec, o, option));
+      lines["body.cg_to_front_axle"] = lines["body.cg_to_rear_axle"] = {-1, -1};
+    }
+  }
   validate_impl(v, source, &lines);
   return v;
 }
@@ -755,7 +807,85 @@ std::vector<std::string> vehicle_keys() {
   return keys;
 }
 
+std::vector<std::string> derived_vehicle_keys() {
+  std::vector<std::string> keys;
+  for (const DerivedKey& d : kDerived) keys.emplace_back(d.spec.key);
+  return keys;
+}
+
+namespace {
+
+/// A TOML basic string: quotes, backslashes and control characters escaped.
+std::string toml_string(std::string_view text) {
+  std::string s = "\"";
+  for (char c : text) {
+    const unsigned char u = static_cast<unsigned char>(c);
+    if (c == '"' || c == '\\') {
+      s += '\\';
+      s += c;
+    } else if (u < 0x20 || u == 0x7f) {
+      char buffer[8];
+      std::snprintf(buffer, sizeof buffer, "\\u%04X", u);
+      s += buffer;
+    } else {
+      s += c;
+    }
+  }
+  return s + '"';
+}
+
+/// A number as TOML reads it back exactly: the shortest round-trip form, with
+/// a decimal point so that a whole number stays a float.
+std::string toml_number(double x) {
+  std::string s = format_double(x);
+  if (s.find_first_of(".eEn") == std::string::npos) s += ".0";
+  return s;
+}
+
+}  // namespace
+
+std::string vehicle_file_text(const Vehicle& vehicle) {
+  std::string text = "# " + vehicle.name + ", as cornering read it (every --set applied). SI units, radians.\n";
+  for (char& c : text) {
+    if (static_cast<unsigned char>(c) < 0x20 && c != '\n') c = '?';
+  }
+  std::string section;
+  Vehicle copy = vehicle;
+  for (const KeySpec& s : kSchema) {
+    if (!has_key(vehicle, s)) continue;
+    const std::string key(s.key);
+    const std::size_t dot = key.find('.');
+    const std::string table = dot == std::string::npos ? "" : key.substr(0, dot);
+    const std::string leaf = dot == std::string::npos ? key : key.substr(dot + 1);
+    if (table != section) {
+      text += "\n[" + table + "]\n";
+      section = table;
+    }
+    std::string value;
+    if (s.kind == Kind::number) {
+      value = toml_number(*s.field(copy));
+    } else if (key == "name") {
+      value = toml_string(vehicle.name);
+    } else if (key == "drivetrain.driven_axle") {
+      value = toml_string("rear");
+    } else if (key == "drivetrain.differential") {
+      value = toml_string(to_string(vehicle.differential));
+    } else {  // a tyre property file: where it was read from, absolute
+      const TyreSpec& tyre = tyre_of(vehicle, key);
+      std::error_code ec;
+      const std::string& read = tyre.property_path.empty() ? tyre.property_file : tyre.property_path;
+      const std::filesystem::path absolute = std::filesystem::absolute(read, ec);
+      value = toml_string(ec ? read : absolute.lexically_normal().string());
+    }
+    std::string line = leaf + " = " + value;
+    if (line.size() < 30) line.resize(30, ' ');
+    text += line + " # " + s.what + "\n";
+  }
+  return text;
+}
+
 double vehicle_value(const Vehicle& vehicle, std::string_view key) {
+  if (const DerivedKey* d = find_derived(key)) return d->value(vehicle);
   const KeySpec* s = find_spec(key);
   if (!s || !s->field) throw VehicleFileError("<vehicle>", std::string(key), "is not a numeric vehicle key");
   if (!has_key(vehicle, *s)) throw VehicleFileError("<vehicle>", std::string(key), "the vehicle has no such key");

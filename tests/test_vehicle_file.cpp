@@ -791,3 +791,92 @@ TEST_CASE("validate rejects a vehicle built in code, naming the key", "[vehicle_
     }
   }
 }
+
+TEST_CASE("vehicle show prints a vehicle file that reads back to the same car", "[vehicle_file][cli]") {
+  test::TempDir dir;
+  const std::string sports = test::data_file("vehicles/sports_rwd_mf61.toml");
+  struct Case {
+    std::vector<std::string> model;
+  };
+  const std::vector<Case> cases = {
+      {{}},
+      {{"--set", "body.mass=1234.5", "--set", "name=say \"hi\" \\ there", "--set", "body.wheelbase=2.9"}},
+      {{"--vehicle", sports, "--set", "rear_axle.roll_stiffness=31000"}},
+      {{"--differential", "open"}},
+  };
+  int n = 0;
+  for (const Case& c : cases) {
+    CAPTURE(n);
+    std::vector<std::string> show = {"vehicle", "show"};
+    show.insert(show.end(), c.model.begin(), c.model.end());
+    const test::CliResult shown = test::run_cli(show);
+    REQUIRE(shown.exit_code == 0);
+    // Written into another folder than the car's: the tyre file is found all the same.
+    const std::string file = dir.write("shown" + std::to_string(n++) + ".toml", shown.out);
+    // The same car: the same curve, byte for byte, from the file as from the options.
+    std::vector<std::string> direct = {"sweep", "--speed", "20", "--ay-max", "6"};
+    direct.insert(direct.end(), c.model.begin(), c.model.end());
+    const test::CliResult a = test::run_cli(direct);
+    const test::CliResult b = test::run_cli({"sweep", "--speed", "20", "--ay-max", "6", "--vehicle", file});
+    REQUIRE(a.exit_code == 0);
+    CHECK(b.exit_code == 0);
+    CHECK(a.out == b.out);
+    CHECK(!a.out.empty());
+    // And showing the shown file prints it again, unchanged but for nothing.
+    const test::CliResult again = test::run_cli({"vehicle", "show", "--vehicle", file});
+    CHECK(again.out == shown.out);
+  }
+  const cornering::Vehicle parsed =
+      cornering::read_vehicle_file(dir.file("shown1.toml"));
+  CHECK(parsed.name == "say \"hi\" \\ there");
+  CHECK(parsed.body.mass == 1234.5);
+
+  const test::CliResult bad = test::run_cli({"vehicle", "show", "--differential", "limited"});
+  CHECK(bad.exit_code == 2);
+  const test::CliResult none = test::run_cli({"vehicle"});
+  CHECK(none.exit_code == 2);
+}
+
+TEST_CASE("derived keys: body.wheelbase keeps the weight distribution, body.front_weight_fraction the wheelbase",
+          "[vehicle_file]") {
+  const Vehicle base = cornering::reference_vehicle();  // a1 = 1.16, a2 = 1.34, l = 2.5
+  const Vehicle longer = cornering::apply_overrides(base, {{"body.wheelbase", "3"}}, "<test>", "--set");
+  CHECK(longer.body.cg_to_front_axle + longer.body.cg_to_rear_axle == Approx(3.0).epsilon(1e-15));
+  CHECK(longer.body.cg_to_rear_axle / 3.0 == Approx(1.34 / 2.5).epsilon(1e-15));
+  const Vehicle front = cornering::apply_overrides(base, {{"body.front_weight_fraction", "0.4"}}, "<test>", "--set");
+  CHECK(front.body.cg_to_rear_axle == Approx(1.0).epsilon(1e-15));
+  CHECK(front.body.cg_to_front_axle == Approx(1.5).epsilon(1e-15));
+  CHECK(cornering::vehicle_value(front, "body.front_weight_fraction") == Approx(0.4).epsilon(1e-15));
+  CHECK(cornering::vehicle_value(longer, "body.wheelbase") == Approx(3.0).epsilon(1e-15));
+  // Only those two keys move; the derived keys come after the file's keys,
+  // whatever their order on the command line.
+  const Vehicle both = cornering::apply_overrides(
+      base, {{"body.wheelbase", "2.0"}, {"body.cg_to_front_axle", "1.0"}, {"body.mass", "1500"}}, "<test>", "--set");
+  CHECK(both.body.mass == 1500.0);
+  CHECK(both.body.cg_to_front_axle == Approx(2.0 * 1.0 / 2.34).epsilon(1e-14));
+  CHECK(both.body.yaw_inertia == base.body.yaw_inertia);
+  // From TOML text (--set on a file) as from a vehicle in memory (--vary).
+  const Vehicle parsed = cornering::parse_vehicle(cornering::reference_vehicle_toml(), "<text>",
+                                                  {{"body.front_weight_fraction", "0.4"}});
+  CHECK(parsed.body.cg_to_rear_axle == front.body.cg_to_rear_axle);
+  CHECK(parsed.body.cg_to_front_axle == front.body.cg_to_front_axle);
+  // Out of range: named with what is expected.
+  CHECK_THROWS_WITH(cornering::apply_overrides(base, {{"body.front_weight_fraction", "1"}}, "<test>", "--vary"),
+                    Catch::Contains("body.front_weight_fraction") && Catch::Contains("in (0, 1)"));
+  CHECK_THROWS_WITH(cornering::apply_overrides(base, {{"body.wheelbase", "-2"}}, "<test>", "--set"),
+                    Catch::Contains("body.wheelbase") && Catch::Contains("> 0"));
+  // A study over them: the column holds the varied value; the curve moves.
+  const test::CliResult r =
+      test::run_cli({"solve", "--speed", "20", "--ay", "4", "--vary", "body.front_weight_fraction=0.45:0.55:3"});
+  REQUIRE(r.exit_code == 0);
+  const test::Csv csv = test::parse_csv(r.out);
+  REQUIRE(csv.rows.size() == 3);
+  CHECK(csv.number(0, "body.front_weight_fraction") == 0.45);
+  CHECK(csv.number(2, "body.front_weight_fraction") == 0.55);
+  // More weight on the front axle: more understeer, a larger delta - l rho at the same ay.
+  CHECK(csv.number(0, "delta_minus_l_rho") < csv.number(1, "delta_minus_l_rho"));
+  CHECK(csv.number(1, "delta_minus_l_rho") < csv.number(2, "delta_minus_l_rho"));
+  const test::CliResult bad = test::run_cli({"solve", "--speed", "20", "--ay", "4", "--set", "body.wheelbase=abc"});
+  CHECK(bad.exit_code == 3);
+  CHECK(bad.err.find("body.wheelbase") != std::string::npos);
+}

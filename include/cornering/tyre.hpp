@@ -42,6 +42,7 @@ struct TyreSpec {
   /// kind == property_file: the file's coefficients, read once and shared.
   std::shared_ptr<const MagicFormulaCoefficients> property;
   std::string property_file;  ///< the path as the vehicle file gives it (relative to the vehicle file)
+  std::string property_path;  ///< the file as it was read (property_file resolved)
   double camber = 0.0;        ///< static camber of the axle [rad], > 0 with the tops of the wheels outward
   double inflation_pressure = 0.0;  ///< [Pa]; 0: the file's INFLPRES
 

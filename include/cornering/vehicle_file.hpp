@@ -67,11 +67,25 @@ void validate(const Vehicle& vehicle, const std::string& source = "<vehicle>");
 /// Every dotted key a vehicle file holds, in file order.
 std::vector<std::string> vehicle_keys();
 
+/// Keys that no file holds but --set and --vary take, each moving file keys
+/// and keeping the rest fixed (applied after the file's keys and the other
+/// overrides):
+///   body.wheelbase              l = a1 + a2 [m]: both axles move, a2/l kept
+///   body.front_weight_fraction  a2/l [-], the static load on the front axle
+///                               over the weight: G moves, l kept
+std::vector<std::string> derived_vehicle_keys();
+
+/// A vehicle as the text of a valid vehicle file, every key in file order with
+/// its meaning as a comment; numbers in their shortest exact form, so reading
+/// it back gives the same vehicle. A tyre property file is named by the path
+/// it was read from, made absolute, so the text is valid in any folder.
+std::string vehicle_file_text(const Vehicle& vehicle);
+
 /// Whether a vehicle has a key: an absent [limited_slip] table has none, and
 /// a tyre has either the isotropic coefficients or a property file's keys.
 bool vehicle_has_key(const Vehicle& vehicle, std::string_view dotted_key);
 
-/// The value of a numeric key of a vehicle (for the columns of a study).
+/// The value of a numeric key of a vehicle, derived keys too (for the columns of a study).
 double vehicle_value(const Vehicle& vehicle, std::string_view dotted_key);
 
 }  // namespace cornering
