@@ -3,6 +3,7 @@
 
 #include "cornering/json.hpp"
 
+#include <cmath>
 #include <cstdio>
 #include <memory>
 
@@ -28,6 +29,18 @@ int run_coeffs(const CoeffsArgs& args) {
   check_output_path_or_fail(args.output);
   const Vehicle vehicle = load_vehicle(args.model);
   const DerivedQuantities q = derive(vehicle);
+  // How the differential acts at ay -> 0, where the linear theory holds: a
+  // locked axle (or a limited-slip one whose clutch is stuck there, as it is
+  // with any preload or torque sensing) gives Mz2 its G xi + F rho terms,
+  // eq. (31); an open one none (Mz2 = 0). A purely viscous coupling has no
+  // closed form: its Mz2 grows with the wheels' speed difference.
+  const Differential diff = model_options(args.model).differential.value_or(vehicle.differential);
+  const bool stuck = diff == Differential::locked ||
+                     (diff == Differential::limited_slip &&
+                      (vehicle.limited_slip.preload > 0.0 || vehicle.limited_slip.torque_bias_ratio > 1.0));
+  const bool closed_form = diff != Differential::limited_slip || stuck;
+  const double G_eff = stuck ? q.G : closed_form ? 0.0 : NAN;
+  const double F_eff = stuck ? q.F : closed_form ? 0.0 : NAN;
   const double deg_per_g = degrees_from_radians(q.K0 * vehicle.gravity);
   char k0_meaning[96];
   std::snprintf(k0_meaning, sizeof k0_meaning, "classical understeer gradient, eq. (33); %.3g deg/g", deg_per_g);
@@ -43,25 +56,45 @@ int run_coeffs(const CoeffsArgs& args) {
       {"B2", q.B2, "-", "rear load-transfer coefficient, eq. (17)"},
       {"A", q.A, "N m^2/rad", "C2 t2^2 / 2, eq. (25)"},
       {"Cc", q.Cc, "kg m/rad", "k2 B2 m t2 (the paper's C), eq. (25)"},
+      {"G_eff", G_eff, "s^2/m", "G as this differential acts at ay -> 0, in eqs. (35), (39), (42)"},
+      {"F_eff", F_eff, "m", "F as this differential acts at ay -> 0, in eqs. (35), (39), (42)"},
   };
+  const std::string diff_name(to_string(diff));
+  const char* diff_meaning = stuck         ? "the rear wheels turn together at ay -> 0: G_eff = G, F_eff = F"
+                             : closed_form ? "Mz2 = 0: K = K0 at ay -> 0 for every manoeuvre, G_eff = F_eff = 0"
+                                           : "a viscous coupling alone (no preload, TBR = 1): no closed form";
   std::string text;
   if (args.format == "json") {  // {"K0": ..., "G": ..., ...}: exact values, SI units as in the table
     JsonWriter json(1);
     json.begin_object();
-    for (const Row& r : rows) json.key(r.name).number(r.value);
+    for (const Row& r : rows) {
+      json.key(r.name);
+      if (std::isfinite(r.value)) {
+        json.number(r.value);
+      } else {
+        json.null();
+      }
+    }
+    json.key("differential").string(diff_name);
     json.end_object();
     text = json.text();
   } else if (args.format == "csv") {  // one header line of names, one line of exact values
     for (const Row& r : rows) text += std::string(&r == rows ? "" : ",") + r.name;
-    text += '\n';
-    for (const Row& r : rows) text += (&r == rows ? "" : ",") + format_double(r.value);
-    text += '\n';
+    text += ",differential\n";
+    for (const Row& r : rows) text += (&r == rows ? "" : ",") + (std::isfinite(r.value) ? format_double(r.value) : std::string());
+    text += "," + diff_name + "\n";
   } else {
     char line[256];
     for (const Row& r : rows) {
-      std::snprintf(line, sizeof line, "%-3s %13.6g  %-10s %s\n", r.name, r.value, r.unit, r.meaning);
+      if (std::isfinite(r.value)) {
+        std::snprintf(line, sizeof line, "%-5s %13.6g  %-10s %s\n", r.name, r.value, r.unit, r.meaning);
+      } else {
+        std::snprintf(line, sizeof line, "%-5s %13s  %-10s %s\n", r.name, "-", r.unit, r.meaning);
+      }
       text += line;
     }
+    std::snprintf(line, sizeof line, "differential: %s (%s)\n", diff_name.c_str(), diff_meaning);
+    text += line;
   }
   write(args.output, text);
   return kOk;
@@ -73,6 +106,10 @@ Command add_coeffs(CLI::App& app) {
   auto args = std::make_shared<CoeffsArgs>();
   CLI::App* sub = app.add_subcommand("coeffs", "Derived quantities of the linear theory: K0, G, F, C1, C2, ...");
   add_vehicle_options(*sub, args->model);
+  sub->add_option("--differential", args->model.differential,
+                  "The differential of G_eff and F_eff: locked, open or limited-slip; default: the vehicle file's")
+      ->check(CLI::IsMember({"locked", "open", "limited-slip"}))
+      ->type_name("KIND");
   sub->add_option("-o,--output", args->output, "Output file; - for standard output")->default_str("-")->type_name("FILE");
   sub->add_option("--format", args->format,
                   "text: a table with units and meanings; csv: a header of names and one row of values; json: "

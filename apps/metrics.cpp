@@ -70,6 +70,8 @@ std::vector<Field> metrics_fields(long long id, const CurveMetrics& m, const Met
   }
   f.push_back({"stop", std::nullopt, std::string(to_string(m.stop))});
   add(f, "complete", m.complete ? 1.0 : 0.0);
+  f.push_back({"limit", std::nullopt, m.limit_kind});
+  f.push_back({"stop_message", std::nullopt, m.stop_message});
   return f;
 }
 
@@ -103,7 +105,14 @@ std::string metrics_row(long long id, const CurveMetrics& m, const MetricsReques
   for (std::size_t i = 0; i < fields.size(); ++i) {
     if (i) line += ',';
     if (fields[i].text) {
-      line += *fields[i].text;  // manoeuvre and stop names: no comma, no quote
+      const std::string& t = *fields[i].text;
+      if (t.find_first_of(",\"\r\n") == std::string::npos) {
+        line += t;
+      } else {  // a stop message: RFC 4180 quoting, line breaks as spaces
+        line += '"';
+        for (char c : t) line += c == '"' ? std::string("\"\"") : c == '\n' || c == '\r' ? std::string(" ") : std::string(1, c);
+        line += '"';
+      }
     } else if (fields[i].number) {
       line += format_double(*fields[i].number);
     }

@@ -63,6 +63,7 @@ std::vector<Figure> figures() {
 }
 
 struct PaperArgs {
+  ModelArgs model;
   std::string directory;
   bool plot = false;
 };
@@ -74,10 +75,16 @@ struct PaperArgs {
 constexpr double kLinearAyEnd = 8.0;
 
 int run_paper(const PaperArgs& args) {
+  const Vehicle car = load_vehicle(args.model);  // the bundled car unless --vehicle / --set
+  const ModelOptions base_options = model_options(args.model);
+  auto options_for = [&](TyreModel tyre) {
+    ModelOptions o = base_options;
+    o.tyre = tyre;
+    return o;
+  };
   std::error_code ec;
   std::filesystem::create_directories(args.directory, ec);
   if (ec) throw Failure(kIoError, "cannot create the folder " + args.directory + ": " + ec.message());
-  const Vehicle car = reference_vehicle();
 
   // Each distinct (tyre, manoeuvre) curve is traced once and shared by the
   // figures; curves, then figures, are computed on every core.
@@ -111,7 +118,7 @@ int run_paper(const PaperArgs& args) {
   parallel_for(jobs.size(), threads, [&](std::size_t i, int worker) {
     const bool mf = jobs[i].tyre == TyreModel::magic_formula;
     std::unique_ptr<CurveTracer>& tracer = (mf ? mf_tracers : linear_tracers)[worker];
-    if (!tracer) tracer = std::make_unique<CurveTracer>(Model(car, {jobs[i].tyre}), mf ? mf_options : linear_options);
+    if (!tracer) tracer = std::make_unique<CurveTracer>(Model(car, options_for(jobs[i].tyre)), mf ? mf_options : linear_options);
     tracer->trace(jobs[i].manoeuvre, curves[i]);
   });
   bool incomplete = false;
@@ -130,7 +137,7 @@ int run_paper(const PaperArgs& args) {
     csv.curve_header();
     int id = 0;
     for (const std::size_t i : figure_curves[f]) {
-      csv.label_curves(Model(car, {jobs[i].tyre}));
+      csv.label_curves(Model(car, options_for(jobs[i].tyre)));
       for (const CurvePoint& p : curves[i].points) dropped[f] += !csv.curve_row(id, p);
       ++id;
     }
@@ -163,7 +170,15 @@ Command add_paper(CLI::App& app) {
       ->required()
       ->type_name("DIR");
   sub->add_flag("--plot", args->plot, "Also render each figure as an SVG beside its CSV (gnuplot)");
-  return [args]() -> int { return run_paper(*args); };
+  add_model_options(*sub, args->model);
+  CLI::Option* tyre = sub->get_option("--tyre");
+  return [args, tyre]() -> int {
+    if (tyre->count() > 0) {
+      throw Failure(kUsageError, "--tyre: paper draws every figure with its own tyres (linear, and linear against "
+                                 "magic-formula); leave --tyre out");
+    }
+    return run_paper(*args);
+  };
 }
 
 }  // namespace cornering::cli

@@ -59,7 +59,8 @@ bool Curve::complete() const {
     case StopReason::beta_bound:
     case StopReason::delta_bound:
     case StopReason::xi_bound:
-    case StopReason::speed_bound: return true;
+    case StopReason::speed_bound:
+    case StopReason::physical_limit: return true;  // a wheel lifts, a tyre loses all friction: the car's end, not the solver's
     default: return false;
   }
 }

@@ -13,8 +13,13 @@ CurveMetrics curve_metrics(CurveTracer& tracer, const Curve& curve, const std::v
   for (const CurvePoint& p : curve.points) {
     if (p.kind == PointKind::fold) {
       m.limit = p;
+      m.limit_kind = "fold";
       break;
     }
+  }
+  if (!m.limit && curve.stop == StopReason::physical_limit && !curve.points.empty()) {
+    m.limit = curve.points.back();
+    m.limit_kind = "physical limit";
   }
   for (const CurvePoint& p : curve.points) {
     if (!p.state.stable || p.kind == PointKind::stability) {

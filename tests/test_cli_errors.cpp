@@ -249,14 +249,14 @@ TEST_CASE("cli: good invocations exit 0 with complete output", "[cli_errors]") {
     CHECK(csv.number(0, "rho") == Approx(4.0 / 400.0).epsilon(1e-12));
     CHECK_FALSE(has_word(r.out, "nan"));
   }
-  SECTION("coeffs prints 11 lines") {
+  SECTION("coeffs prints 14 lines") {
     const test::CliResult r = test::run_cli({"coeffs"});
     CAPTURE(r.err);
     CHECK(r.exit_code == 0);
     CHECK(r.err.empty());
     const std::vector<std::string> lines = lines_of(r.out);
-    REQUIRE(lines.size() == 11);
-    const char* names[] = {"K0", "G", "F", "C1", "C2", "k1", "k2", "B1", "B2", "A", "Cc"};
+    REQUIRE(lines.size() == 14);
+    const char* names[] = {"K0", "G", "F", "C1", "C2", "k1", "k2", "B1", "B2", "A", "Cc", "G_eff", "F_eff", "differential:"};
     for (std::size_t i = 0; i < lines.size(); ++i) {
       CAPTURE(lines[i]);
       CHECK(lines[i].substr(0, lines[i].find(' ')) == names[i]);
@@ -326,7 +326,7 @@ TEST_CASE("cli: -o FILE writes the whole output and leaves no temporary file", "
     CHECK(r.exit_code == 0);
     CHECK(r.out.empty());
     CHECK(test::read_file(dir.file("coeffs.txt")) == test::run_cli({"coeffs"}).out);
-    CHECK(lines_of(test::read_file(dir.file("coeffs.txt"))).size() == 11);
+    CHECK(lines_of(test::read_file(dir.file("coeffs.txt"))).size() == 14);
     CHECK(folder_listing(dir.path()) == std::vector<std::string>{"coeffs.txt"});
   }
   SECTION("a solve cut short writes the rows that solved") {

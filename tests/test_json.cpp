@@ -460,7 +460,8 @@ TEST_CASE("json: coeffs --format json and csv give the library's exact values", 
   const cornering::DerivedQuantities q = cornering::derive(cornering::reference_vehicle());
   const std::vector<std::pair<std::string, double>> expected = {
       {"K0", q.K0}, {"G", q.G}, {"F", q.F},   {"C1", q.C1}, {"C2", q.C2}, {"k1", q.k1},
-      {"k2", q.k2}, {"B1", q.B1}, {"B2", q.B2}, {"A", q.A},   {"Cc", q.Cc}};
+      {"k2", q.k2}, {"B1", q.B1}, {"B2", q.B2}, {"A", q.A},   {"Cc", q.Cc},
+      {"G_eff", q.G}, {"F_eff", q.F}};  // the bundled car's locked differential: G and F act
   const test::CliResult json = test::run_cli({"coeffs", "--format", "json"});
   const test::CliResult csv = test::run_cli({"coeffs", "--format", "csv"});
   const test::CliResult text = test::run_cli({"coeffs"});
@@ -469,8 +470,12 @@ TEST_CASE("json: coeffs --format json and csv give the library's exact values", 
   REQUIRE(text.exit_code == 0);
   const Json doc = parse_json(json.out);
   const test::Csv table = test::parse_csv(csv.out);
-  REQUIRE(doc.members.size() == expected.size());
-  REQUIRE(table.header.size() == expected.size());
+  REQUIRE(doc.members.size() == expected.size() + 1);  // and the differential, last
+  REQUIRE(table.header.size() == expected.size() + 1);
+  CHECK(doc.members.back().first == "differential");
+  CHECK(doc.members.back().second.text == "locked");
+  CHECK(table.header.back() == "differential");
+  CHECK(table.rows[0].back() == "locked");
   REQUIRE(table.rows.size() == 1);
   std::istringstream lines(text.out);
   for (std::size_t i = 0; i < expected.size(); ++i) {
@@ -492,6 +497,29 @@ TEST_CASE("json: coeffs --format json and csv give the library's exact values", 
   CHECK(test::close(doc.at("K0").number, 0.00333, 1e-3));
   CHECK(test::close(doc.at("G").number, -0.0163, 1e-3));
   CHECK(test::close(doc.at("F").number, 0.519, 1e-3));
+
+  // --differential: open takes G and F out of the ay -> 0 laws; a limited-slip
+  // differential with a preload is stuck there (G and F act); a viscous
+  // coupling alone has no closed form (null, an empty field, "-").
+  const test::CliResult open = test::run_cli({"coeffs", "--format", "json", "--differential", "open"});
+  REQUIRE(open.exit_code == 0);
+  CHECK(parse_json(open.out).at("G_eff").number == 0.0);
+  CHECK(parse_json(open.out).at("F_eff").number == 0.0);
+  CHECK(parse_json(open.out).at("G").number == q.G);
+  const std::string sports = test::data_file("vehicles/sports_rwd_mf61.toml");
+  const test::CliResult lsd = test::run_cli({"coeffs", "--format", "json", "--vehicle", sports});
+  REQUIRE(lsd.exit_code == 0);
+  CHECK(parse_json(lsd.out).at("G_eff").number == parse_json(lsd.out).at("G").number);
+  const std::vector<std::string> viscous = {"coeffs", "--vehicle", sports, "--set", "limited_slip.preload=0",
+                                            "--set", "limited_slip.torque_bias_ratio=1"};
+  std::vector<std::string> viscous_json = viscous;
+  viscous_json.insert(viscous_json.end(), {"--format", "json"});
+  const test::CliResult v = test::run_cli(viscous_json);
+  REQUIRE(v.exit_code == 0);
+  CHECK(parse_json(v.out).at("G_eff").type == Json::Type::null);
+  const test::CliResult vt = test::run_cli(viscous);
+  CHECK(vt.out.find("no closed form") != std::string::npos);
+  CHECK(vt.out.find("nan") == std::string::npos);
 
   // A --set reaches the JSON too.
   const test::CliResult stiffer =

@@ -65,21 +65,24 @@ TEST_CASE("cornering coeffs prints the derived quantities", "[coeffs][cli]") {
   const DerivedQuantities q = derive(car());
   const std::pair<const char*, double> expected[] = {{"K0", q.K0}, {"G", q.G},   {"F", q.F},   {"C1", q.C1},
                                                      {"C2", q.C2}, {"k1", q.k1}, {"k2", q.k2}, {"B1", q.B1},
-                                                     {"B2", q.B2}, {"A", q.A},   {"Cc", q.Cc}};
+                                                     {"B2", q.B2}, {"A", q.A},   {"Cc", q.Cc}, {"G_eff", q.G},
+                                                     {"F_eff", q.F}};
   std::istringstream lines(r.out);
   std::string line;
   int i = 0;
   while (std::getline(lines, line)) {
+    if (line.rfind("differential: locked (", 0) == 0) break;  // the last line
     std::istringstream fields(line);
     std::string name;
     double value = 0.0;
     fields >> name >> value;
-    REQUIRE(i < 11);
+    REQUIRE(i < 13);
     CHECK(name == expected[i].first);
     CHECK(value == Approx(expected[i].second).epsilon(1e-5));
     ++i;
   }
-  CHECK(i == 11);
+  CHECK(i == 13);
+  CHECK(line.find("differential: locked (") == 0);
 }
 
 TEST_CASE("linear-first-order: eqs. (28), (30), (31) hold on solved points", "[linear]") {

@@ -194,3 +194,33 @@ TEST_CASE("solve --ay takes START:STOP:STEP as well as lists, the same rows", "[
   CHECK(range.out == list.out);
   CHECK(test::parse_csv(range.out).rows.size() == 6);
 }
+
+TEST_CASE("a wheel that lifts ends the curve as a physical limit: exit 0, the wheel named, the limit reported",
+          "[metrics][cli]") {
+  // A centre of mass this high lifts the inner front wheel before the tyres saturate.
+  const test::CliResult sweep = test::run_cli({"sweep", "--speed", "20", "--set", "body.cg_height=1.1"});
+  INFO(sweep.err);
+  CHECK(sweep.exit_code == 0);
+  CHECK(sweep.err.find("stop: physical limit (the load transfer would lift the front left wheel (Fz11 <= 0)") !=
+        std::string::npos);
+  CHECK(sweep.err.find("INCOMPLETE") == std::string::npos);
+  const test::Csv curve = test::parse_csv(sweep.out);
+  REQUIRE(curve.rows.size() > 10);
+  const double last_ay = curve.number(curve.rows.size() - 1, "ay");
+  // The front left load is nearly gone at the last point: the lift is located, not guessed.
+  const double Fz11 = curve.number(curve.rows.size() - 1, "Fz11");
+  CHECK(Fz11 > 0.0);
+  CHECK(Fz11 < 0.02 * curve.number(0, "Fz11"));
+
+  const test::CliResult m = test::run_cli({"metrics", "--speed", "20", "--set", "body.cg_height=1.1"});
+  CHECK(m.exit_code == 0);
+  const test::Csv t = test::parse_csv(m.out);
+  REQUIRE(t.rows.size() == 1);
+  CHECK(t.number(0, "ay_limit") == last_ay);
+  CHECK(t.rows[0][t.column("limit")] == "physical limit");
+  CHECK(t.rows[0][t.column("complete")] == "1");
+  CHECK(t.rows[0][t.column("stop_message")].find("front left wheel") != std::string::npos);
+  // The bundled car folds first.
+  const test::CliResult f = test::run_cli({"metrics", "--speed", "20"});
+  CHECK(test::parse_csv(f.out).rows[0][test::parse_csv(f.out).column("limit")] == "fold");
+}

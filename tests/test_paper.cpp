@@ -1,6 +1,8 @@
 // Statements of the paper (docs/model.md section 8), checked on the solved model.
 #include "support.hpp"
 
+#include <set>
+
 using namespace cornering;
 
 namespace {
@@ -112,4 +114,28 @@ TEST_CASE("Dropping the Mz2 terms of the load transfer changes the results very 
       if (std::abs(a.Mz2) > 1.0) CHECK(a.Fz21 != b.Fz21);  // but the coupling is really there
     }
   }
+}
+
+TEST_CASE("paper takes the common model options: another car's figures, --tyre refused", "[paper][cli]") {
+  test::TempDir dir;
+  const std::string sports = test::data_file("vehicles/sports_rwd_mf61.toml");
+  const test::CliResult r = test::run_cli({"paper", "-o", dir.path().string(), "--vehicle", sports, "--differential",
+                                           "open"});
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  const test::Csv fig6 = test::parse_csv(test::read_file(dir.file("fig6_handling_constant_speed_linear_vs_mf.csv")));
+  REQUIRE_FALSE(fig6.rows.empty());
+  std::set<std::string> tyres;
+  for (const auto& row : fig6.rows) {
+    CHECK(row[fig6.column("vehicle")] == "sports-rwd-mf61");
+    CHECK(row[fig6.column("differential")] == "open");
+    tyres.insert(row[fig6.column("tyre")]);
+  }
+  CHECK(tyres == std::set<std::string>{"linear", "magic-formula pacejka_book_mf61.tir"});
+  // The open differential: no yaw moment from the rear axle anywhere.
+  for (std::size_t i = 0; i < fig6.rows.size(); ++i) CHECK(std::abs(fig6.number(i, "Mz2")) < 1e-6);
+
+  const test::CliResult tyre = test::run_cli({"paper", "-o", dir.path().string(), "--tyre", "linear"});
+  CHECK(tyre.exit_code == 2);
+  CHECK(tyre.err.find("--tyre: paper draws every figure with its own tyres") != std::string::npos);
 }

@@ -112,7 +112,9 @@ struct Curve {
   long residual_evaluations = 0;
 
   /// True when the curve ended on a stop condition (end ay, back at the start,
-  /// a bound), false when it was cut short (failure, limit, budget, signal).
+  /// a bound) or at a physical limit (a wheel lifts, a tyre loses all
+  /// friction: the stop message says which); false when it was cut short by
+  /// the numerics (failure, budget, non-finite value, signal).
   bool complete() const;
   /// The lateral accelerations of the folds, in curve order [m/s^2].
   std::vector<double> fold_ay() const;

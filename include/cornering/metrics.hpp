@@ -28,8 +28,13 @@ struct MetricsAtAy {
 struct CurveMetrics {
   Manoeuvre manoeuvre;
   /// The first fold (the limit: the largest steady-state ay on the branch
-  /// from ay = 0) and the state there; empty when the curve has none.
+  /// from ay = 0) and the state there; for a curve without a fold that ends at
+  /// a physical limit (a wheel lifts, a tyre loses all friction), its last
+  /// point, the largest ay the car holds; empty otherwise.
   std::optional<CurvePoint> limit;
+  /// What the limit is: "fold", "physical limit" (stop_message says which
+  /// wheel) or empty.
+  std::string limit_kind;
   /// The ay where `stable` first turns 0 along the curve (the located
   /// stability point, or the first point when it is unstable); empty when
   /// every point is stable.
