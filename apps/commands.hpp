@@ -34,11 +34,12 @@ std::string metrics_csv_header(const MetricsRequest& request, const std::vector<
 std::string metrics_row(long long id, const CurveMetrics& m, const MetricsRequest& request,
                         const std::vector<std::string>& keys, const std::vector<double>& values, double gravity);
 
-/// The curves of every variant and manoeuvre: the curve CSV into `output`
-/// (nothing when empty), the handling diagram into `plot` (when given), the
-/// metrics table as `metrics` asks (when given).
+/// The curves of every variant and manoeuvre: the curve CSV (or with
+/// `json` the JSON document) into `output` (nothing when empty), the handling
+/// diagram into `plot` (when given), the metrics table as `metrics` asks (when
+/// given).
 int run_sweep_curves(const ModelArgs& model_args, const std::vector<Manoeuvre>& mans, const StudyArgs& study_args,
                      std::optional<double> ay_max, const std::string& output, const std::string& plot,
-                     const MetricsRequest* metrics = nullptr);
+                     const MetricsRequest* metrics = nullptr, bool json = false);
 
 }  // namespace cornering::cli

@@ -1,6 +1,8 @@
 // `cornering sweep`: whole handling curves, through their folds, as one CSV.
 #include "commands.hpp"
 
+#include "cornering/json.hpp"
+
 #include <iostream>
 #include <memory>
 #include <mutex>
@@ -21,7 +23,23 @@ struct SweepArgs {
   std::string plot;
   std::string metrics;
   std::vector<std::string> at_ay;
+  std::string format = "csv";
 };
+
+/// A JSON value of JsonWriter, indented by `levels` more levels, without its
+/// last newline: a curve object placed in the document's "curves" array.
+void append_indented(std::string& into, const std::string& value, int levels) {
+  const std::string pad(static_cast<std::size_t>(2 * levels), ' ');
+  std::size_t at = 0;
+  while (at < value.size()) {
+    std::size_t end = value.find('\n', at);
+    if (end == std::string::npos) end = value.size();
+    if (at > 0) into += '\n';
+    into += pad;
+    into.append(value, at, end - at);
+    at = end + 1;
+  }
+}
 
 std::string curve_summary(int id, const Curve& c, const std::string& variant) {
   std::string s = "curve " + std::to_string(id) + " (" + describe(c.manoeuvre) + variant + "): " +
@@ -43,7 +61,7 @@ std::string curve_summary(int id, const Curve& c, const std::string& variant) {
 
 int run_sweep_curves(const ModelArgs& model_args, const std::vector<Manoeuvre>& mans, const StudyArgs& study_args,
                      std::optional<double> ay_max, const std::string& output, const std::string& plot,
-                     const MetricsRequest* metrics) {
+                     const MetricsRequest* metrics, bool json) {
   const ModelOptions options = model_options(model_args);
   if (ay_max && !std::isfinite(*ay_max)) throw Failure(kUsageError, "--ay-max must be a finite number");
   const bool curves = !output.empty();
@@ -69,6 +87,7 @@ int run_sweep_curves(const ModelArgs& model_args, const std::vector<Manoeuvre>& 
   // any --jobs and the serial part stays small.
   struct VariantResult {
     std::string rows;
+    std::string json;  // the variant's curve objects, joined by ",\n"
     std::string metrics;
     std::vector<std::string> summaries;
     std::size_t points = 0;
@@ -93,8 +112,12 @@ int run_sweep_curves(const ModelArgs& model_args, const std::vector<Manoeuvre>& 
   std::unique_ptr<Output> out;
   if (curves) {
     out = std::make_unique<Output>(output);
-    out->write(csv.text());
+    // --format json: {"curves": [{"curve", "manoeuvre", "held", "vehicle",
+    // "differential", "tyre", the varied keys, "stop", "stop_message",
+    // "complete", "points": [{the CSV's columns}...]}...]}
+    out->write(json ? "{\n  \"curves\": [\n" : csv.text());
   }
+  bool first_curve = true;
   std::unique_ptr<Output> metrics_out;
   if (metrics) {
     metrics_out = std::make_unique<Output>(metrics->output);
@@ -146,16 +169,43 @@ int run_sweep_curves(const ModelArgs& model_args, const std::vector<Manoeuvre>& 
       }
     }
     Curve c;
+    const ModelLabels labels = json ? model_labels(model) : ModelLabels{};
     for (std::size_t m = 0; m < mans.size(); ++m) {
       const int id = static_cast<int>(i * mans.size() + m);
       tracer.trace(mans[m], c);
+      if (json && curves) {
+        JsonWriter j(3);
+        j.begin_object();
+        j.key("curve").number(id);
+        j.key("manoeuvre").string(to_string(c.manoeuvre.kind));
+        j.key("held").number(c.manoeuvre.held);
+        j.key("vehicle").string(labels.vehicle);
+        j.key("differential").string(labels.differential);
+        j.key("tyre").string(labels.tyre);
+        for (std::size_t k = 0; k < study.keys.size(); ++k) j.key(study.keys[k]).number(values[k]);
+        j.key("stop").string(to_string(c.stop));
+        j.key("stop_message").string(c.stop_message);
+        j.key("complete").boolean(c.complete());
+        j.key("points").begin_array();
+        for (const CurvePoint& p : c.points) {
+          if (!write_curve_point(j, p)) {
+            result.summaries.push_back("cornering sweep: curve " + std::to_string(id) +
+                                       ": a value is not finite at ay = " + format_double(p.state.ay) +
+                                       " m/s^2; the point is not written");
+            result.incomplete = true;
+          }
+        }
+        j.end_array().end_object();
+        if (!result.json.empty()) result.json += ",\n";
+        append_indented(result.json, j.take(), 2);
+      }
       if (metrics) {
         const CurveMetrics cm = curve_metrics(tracer, c, metrics->at_ay);
         result.metrics += metrics_row(id, cm, *metrics, study.keys, values, gravity);
         if (interrupt_flag().load()) result.incomplete = true;
       }
       for (const CurvePoint& p : c.points) {
-        if (!curves && plot.empty()) break;
+        if ((!curves || json) && plot.empty()) break;
         if (!rows.curve_row(id, p, extra)) {
           result.summaries.push_back("cornering sweep: curve " + std::to_string(id) +
                                      ": a value is not finite at ay = " + format_double(p.state.ay) +
@@ -175,7 +225,12 @@ int run_sweep_curves(const ModelArgs& model_args, const std::vector<Manoeuvre>& 
     VariantResult& result = results[i % results.size()];
     points += result.points;
     incomplete_curves += result.incomplete_curves;
-    if (out) out->write(result.rows);
+    if (out && json && !result.json.empty()) {
+      out->write(first_curve ? result.json : ",\n" + result.json);
+      first_curve = false;
+    } else if (out && !json) {
+      out->write(result.rows);
+    }
     if (metrics_out && !result.metrics.empty()) {
       if (metrics->json) {
         // Each variant's objects, joined into one array.
@@ -221,7 +276,10 @@ int run_sweep_curves(const ModelArgs& model_args, const std::vector<Manoeuvre>& 
   parallel_for(n, study_args.jobs, work, done);
   progress.finish();
 
-  if (out) out->commit();
+  if (out) {
+    if (json) out->write(first_curve ? "  ]\n}\n" : "\n  ]\n}\n");
+    out->commit();
+  }
   if (metrics_out) {
     if (metrics->json) metrics_out->write(first_metrics_row ? "]\n" : "\n]\n");
     metrics_out->commit();
@@ -285,6 +343,12 @@ Command add_sweep(CLI::App& app) {
   sub->add_option("-o,--output", args->output, "Output CSV file; - for standard output")
       ->default_str("-")
       ->type_name("FILE");
+  sub->add_option("--format", args->format,
+                  "csv: one row per point; json: {\"curves\": [{curve, manoeuvre, held, vehicle, differential, tyre, "
+                  "the varied keys, stop, stop_message, complete, \"points\": [{the CSV columns}...]}...]}")
+      ->check(CLI::IsMember({"csv", "json"}))
+      ->default_str("csv")
+      ->type_name("FORMAT");
   sub->add_option("--plot", args->plot, "Also draw the handling diagram into FILE.png or FILE.svg (gnuplot)")
       ->type_name("FILE");
   sub->add_option("--metrics", args->metrics,
@@ -301,7 +365,8 @@ Command add_sweep(CLI::App& app) {
       request.at_ay = parse_at_ay(args->at_ay, request.at_labels);
     }
     return run_sweep_curves(args->model, manoeuvres(args->manoeuvre, model_options(args->model).range), args->study,
-                            args->ay_max, args->output, args->plot, args->metrics.empty() ? nullptr : &request);
+                            args->ay_max, args->output, args->plot, args->metrics.empty() ? nullptr : &request,
+                            args->format == "json");
   };
 }
 

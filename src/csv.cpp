@@ -84,9 +84,13 @@ std::string tyre_label(const Model& model) {
 
 }  // namespace
 
+ModelLabels model_labels(const Model& model) {
+  return {model.vehicle().name, std::string(to_string(model.differential())), tyre_label(model)};
+}
+
 void CsvWriter::label_curves(const Model& model) {
-  labels_ = ',' + csv_text_field(model.vehicle().name) + ',' +
-            csv_text_field(to_string(model.differential())) + ',' + csv_text_field(tyre_label(model));
+  const ModelLabels l = model_labels(model);
+  labels_ = ',' + csv_text_field(l.vehicle) + ',' + csv_text_field(l.differential) + ',' + csv_text_field(l.tyre);
 }
 
 void CsvWriter::header(const std::vector<std::string_view>& columns) {

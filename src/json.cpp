@@ -136,23 +136,26 @@ JsonWriter& JsonWriter::null() {
   return *this;
 }
 
-bool write_steady_state(JsonWriter& json, const SteadyState& s,
-                        const std::vector<std::pair<std::string, double>>& extra) {
-  const auto& columns = steady_state_columns();
-  for (const Column<SteadyState>& c : columns) {
-    if (c.type == ColumnType::number && !std::isfinite(c.number(s))) return false;
+namespace {
+
+template <class Row>
+bool all_finite(const std::vector<Column<Row>>& columns, const Row& row) {
+  for (const Column<Row>& c : columns) {
+    if (c.type == ColumnType::number && !std::isfinite(c.number(row))) return false;
   }
-  for (const auto& [name, v] : extra) {
-    if (!std::isfinite(v)) return false;
-  }
-  json.begin_object();
-  for (const Column<SteadyState>& c : columns) {
+  return true;
+}
+
+/// The members of one row, column by column, as write_steady_state says.
+template <class Row>
+void write_members(JsonWriter& json, const std::vector<Column<Row>>& columns, const Row& row) {
+  for (const Column<Row>& c : columns) {
     json.key(c.name);
     switch (c.type) {
-      case ColumnType::text: json.string(c.text(s)); break;
-      case ColumnType::number: json.number(c.number(s)); break;
+      case ColumnType::text: json.string(c.text(row)); break;
+      case ColumnType::number: json.number(c.number(row)); break;
       case ColumnType::optional_number: {
-        const double v = c.number(s);
+        const double v = c.number(row);
         if (std::isfinite(v)) {
           json.number(v);
         } else {
@@ -160,10 +163,31 @@ bool write_steady_state(JsonWriter& json, const SteadyState& s,
         }
         break;
       }
-      case ColumnType::flag: json.boolean(c.number(s) != 0.0); break;
+      case ColumnType::flag: json.boolean(c.number(row) != 0.0); break;
     }
   }
+}
+
+}  // namespace
+
+bool write_steady_state(JsonWriter& json, const SteadyState& s,
+                        const std::vector<std::pair<std::string, double>>& extra) {
+  if (!all_finite(steady_state_columns(), s)) return false;
+  for (const auto& [name, v] : extra) {
+    if (!std::isfinite(v)) return false;
+  }
+  json.begin_object();
+  write_members(json, steady_state_columns(), s);
   for (const auto& [name, v] : extra) json.key(name).number(v);
+  json.end_object();
+  return true;
+}
+
+bool write_curve_point(JsonWriter& json, const CurvePoint& p) {
+  if (!all_finite(steady_state_columns(), p.state) || !all_finite(curve_point_columns(), p)) return false;
+  json.begin_object();
+  write_members(json, steady_state_columns(), p.state);
+  write_members(json, curve_point_columns(), p);
   json.end_object();
   return true;
 }

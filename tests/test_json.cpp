@@ -527,3 +527,56 @@ TEST_CASE("json: coeffs --format json and csv give the library's exact values", 
   REQUIRE(stiffer.exit_code == 0);
   CHECK(parse_json(stiffer.out).at("B2").number > q.B2);
 }
+
+TEST_CASE("json: sweep --format json holds every curve and point of the CSV, value for value", "[json][cli]") {
+  const std::vector<std::string> run = {"sweep", "--speed", "20,30", "--differential", "open", "--vary",
+                                        "body.mass=1100:1300:3", "--jobs", "2"};
+  std::vector<std::string> as_json = run;
+  as_json.insert(as_json.end(), {"--format", "json"});
+  const test::CliResult csv = test::run_cli(run);
+  const test::CliResult json = test::run_cli(as_json);
+  REQUIRE(csv.exit_code == 0);
+  REQUIRE(json.exit_code == 0);
+  const test::Csv table = test::parse_csv(csv.out);
+  const Json doc = parse_json(json.out);
+  const Json& curves = doc.at("curves");
+  REQUIRE(curves.items.size() == 6);  // 3 variants x 2 speeds, numbered as the CSV
+  std::size_t row = 0;
+  for (std::size_t c = 0; c < curves.items.size(); ++c) {
+    const Json& curve = curves.items[c];
+    CAPTURE(c);
+    CHECK(curve.at("curve").number == static_cast<double>(c));
+    CHECK(curve.at("differential").text == "open");
+    CHECK(curve.at("vehicle").text == "compact-rwd");
+    CHECK(curve.at("complete").boolean);
+    CHECK(curve.at("held").number == (c % 2 == 0 ? 20.0 : 30.0));
+    CHECK(curve.at("body.mass").number == 1100.0 + 100.0 * static_cast<double>(c / 2));
+    for (const Json& p : curve.at("points").items) {
+      REQUIRE(row < table.rows.size());
+      CHECK(table.rows[row][table.column("curve")] == std::to_string(c));
+      // Every member is the CSV's field: the same shortest round-trip text,
+      // null for an empty field, true/false for 1/0.
+      for (const auto& [name, value] : p.members) {
+        CAPTURE(name);
+        const std::string& field = table.rows[row][table.column(name)];
+        if (value.type == Json::Type::null) {
+          CHECK(field.empty());
+        } else if (value.type == Json::Type::boolean) {
+          CHECK(field == (value.boolean ? "1" : "0"));
+        } else {
+          CHECK(value.text == field);
+        }
+      }
+      ++row;
+    }
+  }
+  CHECK(row == table.rows.size());
+  // The same bytes for any --jobs.
+  std::vector<std::string> serial = as_json;
+  serial.back() = "json";
+  serial[8] = "1";
+  CHECK(test::run_cli(serial).out == json.out);
+  // Another format is a usage error.
+  const test::CliResult bad = test::run_cli({"sweep", "--speed", "20", "--format", "xml"});
+  CHECK(bad.exit_code == 2);
+}

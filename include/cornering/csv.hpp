@@ -15,6 +15,17 @@
 
 namespace cornering {
 
+/// What the vehicle, differential and tyre columns of a curve say of a model:
+/// the vehicle's name, the differential and the tyre model as the command
+/// line spells them, a tyre property file by its file name
+/// ("magic-formula front.tir/rear.tir").
+struct ModelLabels {
+  std::string vehicle;
+  std::string differential;
+  std::string tyre;
+};
+ModelLabels model_labels(const Model& model);
+
 /// Builds CSV text row by row into one reusable buffer.
 class CsvWriter {
  public:
@@ -26,10 +37,8 @@ class CsvWriter {
   void curve_header();
   /// A steady-state row; false (and nothing written) if a value is not finite.
   bool solve_row(const SteadyState& s, const std::vector<std::string>& extra = {});
-  /// The vehicle, differential and tyre columns of the curve rows that
-  /// follow (empty until set): the vehicle's name, the differential and the
-  /// tyre model as the command line spells them, a tyre property file by its
-  /// file name ("magic-formula front.tir/rear.tir").
+  /// The vehicle, differential and tyre columns (model_labels) of the curve
+  /// rows that follow; empty until set.
   void label_curves(const Model& model);
   /// A curve row; the understeer gradient is written empty at a fold.
   bool curve_row(int curve, const CurvePoint& p, const std::vector<std::string>& extra = {});

@@ -7,6 +7,7 @@
 // every value before it writes anything.
 #pragma once
 
+#include "cornering/continuation.hpp"
 #include "cornering/steady_state.hpp"
 
 #include <stdexcept>
@@ -88,6 +89,11 @@ class JsonWriter {
 /// value is not finite.
 bool write_steady_state(JsonWriter& json, const SteadyState& state,
                         const std::vector<std::pair<std::string, double>>& extra = {});
+
+/// One point of a curve as an object: the members of write_steady_state,
+/// then those of the curve CSV's point columns ("understeer_gradient", null
+/// at a fold; "point"). False, writing nothing, when a value is not finite.
+bool write_curve_point(JsonWriter& json, const CurvePoint& point);
 
 /// One steady state as one line of JSON text (see write_steady_state); empty
 /// when a value is not finite.
