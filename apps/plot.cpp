@@ -1,8 +1,11 @@
 // `cornering plot`: draw a curves CSV with gnuplot.
 #include "commands.hpp"
 
+#include <cmath>
+#include <cstdlib>
 #include <iostream>
 #include <memory>
+#include <optional>
 
 namespace cornering::cli {
 
@@ -66,8 +69,30 @@ struct PlotArgs {
   std::vector<std::string> labels;
   std::string output;
   std::string y = "delta_minus_l_rho";
+  std::string x = "ay";
+  std::string xrange, yrange;
   std::string title;
 };
+
+/// `A:B`, either bound empty (`:5`, `2:`), into `lo` and `hi`; a usage error
+/// naming `option` and what it expects otherwise.
+void parse_range(const std::string& option, const std::string& text, std::optional<double>& lo,
+                 std::optional<double>& hi) {
+  const std::string expected = option + ": expected A:B with numbers A < B, either may be empty (e.g. 0:8 or :5), got \"" +
+                               printable_line(text) + "\"";
+  const std::size_t colon = text.find(':');
+  if (colon == std::string::npos || text.find(':', colon + 1) != std::string::npos) throw Failure(kUsageError, expected);
+  auto bound = [&](const std::string& part, std::optional<double>& out) {
+    if (part.empty()) return;
+    char* end = nullptr;
+    const double x = std::strtod(part.c_str(), &end);
+    if (end != part.c_str() + part.size() || !std::isfinite(x)) throw Failure(kUsageError, expected);
+    out = x;
+  };
+  bound(text.substr(0, colon), lo);
+  bound(text.substr(colon + 1), hi);
+  if (lo && hi && !(*lo < *hi)) throw Failure(kUsageError, expected);
+}
 
 }  // namespace
 
@@ -80,10 +105,19 @@ Command add_plot(CLI::App& app) {
       ->type_name("CURVES.csv ...");
   sub->add_option("-o,--output", args->output, "Picture to write: FILE.png or FILE.svg")->required()->type_name("FILE");
   sub->add_option("--y", args->y,
-                  "Ordinate: delta_minus_l_rho (handling diagram, deg), Mz2 (N m), xi, understeer_gradient "
-                  "(deg/(m/s^2)), beta (deg), or any numeric column")
+                  "Ordinate: delta_minus_l_rho (handling diagram, deg), Mz2 (N m), xi (both rear wheels where they "
+                  "differ), understeer_gradient (deg/g, g = 9.81 m/s^2), beta (deg), any numeric column, or a metric "
+                  "of a metrics CSV (ay_limit, ...)")
       ->default_str("delta_minus_l_rho")
       ->type_name("COLUMN");
+  sub->add_option("--x", args->x,
+                  "Abscissa: ay (default), any numeric column, or for a metrics CSV the varied key to draw against")
+      ->default_str("ay")
+      ->type_name("COLUMN");
+  sub->add_option("--xrange", args->xrange, "Frame of the abscissa, A:B; either bound may be empty (:8)")
+      ->type_name("A:B");
+  sub->add_option("--yrange", args->yrange, "Frame of the ordinate, A:B; either bound may be empty (-1:)")
+      ->type_name("A:B");
   sub->add_option("--title", args->title, "Title; default: from the quantity drawn")->type_name("TEXT");
   sub->add_option("--label", args->labels,
                   "With several files: what each is, in the legend, one per file (default: the file names)")
@@ -104,7 +138,10 @@ Command add_plot(CLI::App& app) {
     }
     PlotOptions o;
     o.y = args->y;
+    o.x = args->x;
     o.title = args->title;
+    if (!args->xrange.empty()) parse_range("--xrange", args->xrange, o.x_min, o.x_max);
+    if (!args->yrange.empty()) parse_range("--yrange", args->yrange, o.y_min, o.y_max);
     if (args->inputs.size() == 1 && args->labels.empty()) {
       plot_or_fail(read_text_file(args->inputs[0]), args->output, o);
       return kOk;
@@ -114,12 +151,7 @@ Command add_plot(CLI::App& app) {
       const std::string& in = args->inputs[i];
       std::string label = args->labels.empty() ? in.substr(in.find_last_of('/') + 1) : args->labels[i];
       try {
-        CurveTable t = read_curve_table(read_text_file(in), o.y);
-        if (i == 0) {
-          table.y_column = t.y_column;
-          table.y_label = t.y_label;
-          table.x_label = t.x_label;
-        }
+        CurveTable t = read_curve_table(read_text_file(in), o.y, o.x);
         append_curve_table(table, std::move(t), label);
       } catch (const PlotError& e) {
         throw Failure(kUsageError, printable_line(in) + ": " + e.what());

@@ -11,6 +11,7 @@
 #include <cstring>
 #include <ctime>
 #include <map>
+#include <optional>
 #include <sstream>
 
 #include <fcntl.h>
@@ -28,23 +29,62 @@ namespace cornering {
 namespace {
 
 constexpr double kDegPerRad = degrees_from_radians(1.0);
+/// The understeer gradient is drawn in deg/g; a curves CSV does not hold the
+/// car's g, so the standard 9.81 m/s^2 is used (and said on the axis).
+constexpr double kStandardG = 9.81;
 
 struct Axis {
   std::string column;
   std::string label;
   double scale = 1.0;
+  std::string second = {};  ///< drawn with `column` where the two differ (xi: both rear wheels)
+  bool enhanced = true;     ///< the label is enhanced text of ours (M_{z2}); else drawn as it is
 };
 
-Axis ordinate(const std::string& y) {
-  if (y == "delta_minus_l_rho") return {y, "δ − l/R [deg]", kDegPerRad};
-  if (y == "Mz2") return {y, "yaw moment of the rear longitudinal forces M_{z2} [N m]", 1.0};
-  if (y == "xi") return {"xi21", "rear axle spin ξ [-] (left wheel)", 1.0};
-  if (y == "understeer_gradient") return {y, "understeer gradient K [deg/(m/s^2)]", kDegPerRad};
-  if (y == "beta") return {y, "sideslip angle β [deg]", kDegPerRad};
-  for (const char* angle : {"delta", "alpha1", "alpha2"}) {
-    if (y == angle) return {y, y + " [deg]", kDegPerRad};
+bool ends_with(const std::string& s, const std::string& tail) {
+  return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
+}
+
+/// How a column is drawn: its CSV column, axis label and scale.
+Axis axis_of(const std::string& name) {
+  if (name == "ay") return {name, "lateral acceleration a_y [m/s^2]"};
+  if (name == "delta_minus_l_rho") return {name, "δ − l/R [deg]", kDegPerRad};
+  if (name == "Mz2") return {name, "yaw moment of the rear longitudinal forces M_{z2} [N m]"};
+  if (name == "xi") return {"xi21", "rear axle spin ξ [-]", 1.0, "xi22"};
+  if (name == "understeer_gradient") {
+    return {name, "understeer gradient K [deg/g], g = 9.81 m/s^2", kDegPerRad * kStandardG};
   }
-  return {y, y + " (SI units)", 1.0};
+  if (name == "beta") return {name, "sideslip angle β [deg]", kDegPerRad};
+  for (const char* angle : {"delta", "alpha1", "alpha2"}) {
+    if (name == angle) return {name, name + " [deg]", kDegPerRad};
+  }
+  // The metrics of `cornering metrics`.
+  if (name == "ay_limit") return {name, "largest steady-state a_y [m/s^2]"};
+  if (name == "ay_stability_loss") return {name, "a_y where stability is lost [m/s^2]"};
+  if (ends_with(name, "_deg_per_g") || name.find("_deg_per_g_at_") != std::string::npos) {
+    return {name, name + " [deg/g]", 1.0, "", false};
+  }
+  return {name, name + " (SI units)", 1.0, "", false};
+}
+
+/// An axis label without its enhanced-text markup, for a title (which is not
+/// enhanced): M_{z2} -> Mz2, a_y -> ay, m/s^2 -> m/s².
+std::string plain_text(const std::string& label) {
+  std::string out;
+  for (std::size_t i = 0; i < label.size(); ++i) {
+    const char c = label[i];
+    const char next = i + 1 < label.size() ? label[i + 1] : '\0';
+    if ((c == '_' || c == '^') && next == '{') continue;
+    if (c == '{' || c == '}') continue;
+    if (c == '^' && next == '2') {
+      out += "\xC2\xB2";  // ²
+      ++i;
+      continue;
+    }
+    if (c == '_' && std::isalnum(static_cast<unsigned char>(next))) continue;
+    out += c;
+  }
+  return out;
 }
 
 [[noreturn]] void bad_input(const std::string& message) { throw PlotError(PlotError::Kind::bad_input, message); }
@@ -283,7 +323,211 @@ std::string gnuplot_quote(std::string_view text) {
   return q + "'";
 }
 
-CurveTable read_curve_table(std::string_view text, const std::string& y_option) {
+namespace {
+
+/// The rows of a CSV after its header, each checked to have the header's width.
+class CsvRows {
+ public:
+  CsvRows(std::string_view text, std::size_t at, std::size_t width) : text_(text), at_(at), width_(width) {}
+  /// The next non-empty row into `f`; false at the end.
+  bool next(std::vector<std::string>& f) {
+    std::string_view line;
+    while (next_line(text_, at_, line)) {
+      ++row_;
+      if (line.empty()) continue;
+      if (!split_fields(line, f)) bad_input("CSV row " + std::to_string(row_) + " has a quoted field that is not closed");
+      if (f.size() != width_) {
+        bad_input("CSV row " + std::to_string(row_) + " has " + std::to_string(f.size()) + " fields, the header " +
+                  std::to_string(width_));
+      }
+      return true;
+    }
+    return false;
+  }
+  std::size_t row() const { return row_; }
+
+ private:
+  std::string_view text_;
+  std::size_t at_;
+  std::size_t width_;
+  std::size_t row_ = 1;
+};
+
+double number_or_nan(const std::string& text) {
+  double x = 0.0;
+  return parse_double(text, x) ? x : std::nan("");
+}
+
+/// The colour bar's label for the held value of `manoeuvre`, and its scale.
+std::pair<std::string, double> held_axis(const std::string& manoeuvre) {
+  if (manoeuvre == "speed") return {"u [m/s]", 1.0};
+  if (manoeuvre == "steer") return {"δ [deg]", kDegPerRad};
+  if (manoeuvre == "radius") return {"R [m]", 1.0};
+  return {"held " + manoeuvre.substr(0, 40), 1.0};
+}
+
+/// What colours the curves of one study when they are too many for a legend:
+/// the first varied key whose value differs between the curves, else the held
+/// value of a manoeuvre they share, else the curve's position.
+void choose_colour_key(CurveTable& table, const std::vector<std::string>& keys,
+                       const std::vector<std::vector<double>>& values, const std::vector<std::string>& manoeuvres,
+                       const std::vector<double>& held) {
+  const std::size_t n = table.series.size();
+  auto differs = [&](auto value_of) {
+    double first = std::nan("");
+    bool all = true, differ = false;
+    for (std::size_t i = 0; i < n; ++i) {
+      const double v = value_of(i);
+      if (!std::isfinite(v)) all = false;
+      if (i == 0) first = v;
+      if (v != first) differ = true;
+    }
+    return all && differ;
+  };
+  for (std::size_t k = 0; k < keys.size(); ++k) {
+    if (differs([&](std::size_t i) { return values[i][k]; })) {
+      table.colour_key = keys[k];
+      for (std::size_t i = 0; i < n; ++i) table.series[i].colour_value = values[i][k];
+      return;
+    }
+  }
+  const bool one_manoeuvre = std::all_of(manoeuvres.begin(), manoeuvres.end(),
+                                         [&](const std::string& m) { return m == manoeuvres.front(); });
+  if (one_manoeuvre && !manoeuvres.empty() && differs([&](std::size_t i) { return held[i]; })) {
+    const auto [label, scale] = held_axis(manoeuvres.front());
+    table.colour_key = label;
+    for (std::size_t i = 0; i < n; ++i) table.series[i].colour_value = held[i] * scale;
+    return;
+  }
+  table.colour_key = "curve";
+  for (std::size_t i = 0; i < n; ++i) table.series[i].colour_value = static_cast<double>(i);
+}
+
+/// Legend entries, colours and the title's model part: what every curve
+/// shares (car, differential, tyres) goes into the title, what differs into
+/// the entries, unless the file's label already says it.
+void name_curves(CurveTable& table) {
+  using Field = std::string PlotSeries::*;
+  struct Part {
+    Field field;
+    const char* suffix;
+  };
+  const Part parts[] = {{&PlotSeries::vehicle, ""}, {&PlotSeries::differential, " differential"}, {&PlotSeries::tyre, " tyres"}};
+  std::vector<std::string> shared;
+  std::vector<bool> differs;
+  for (const Part& p : parts) {
+    const std::string& first = table.series.front().*p.field;
+    const bool same = std::all_of(table.series.begin(), table.series.end(),
+                                  [&](const PlotSeries& s) { return s.*p.field == first; });
+    differs.push_back(!same);
+    if (same && !first.empty()) shared.push_back(first + p.suffix);
+  }
+  table.model.clear();
+  for (const std::string& s : shared) table.model += (table.model.empty() ? "" : ", ") + s;
+  for (PlotSeries& s : table.series) {
+    const std::string suffix = s.label.empty() ? std::string() : ", " + s.label;
+    std::string colour = s.name, extra;
+    for (std::size_t k = 0; k < 3; ++k) {
+      const std::string& value = s.*parts[k].field;
+      if (!differs[k] || value.empty() || s.label.find(value) != std::string::npos) continue;
+      extra += (extra.empty() ? "" : ", ") + value + parts[k].suffix;
+      // Curves of different tyres share a colour (dashed against solid); other differences get their own.
+      if (k < 2) colour += ", " + value;
+    }
+    std::string entry = s.name;
+    if (!s.wheel.empty()) entry += ", " + s.wheel + " wheel";
+    if (!extra.empty()) entry += ", " + extra;
+    s.title = bounded_to(entry, PlotLimits::max_title_chars - suffix.size()) + suffix;
+    s.base = bounded_to(colour, PlotLimits::max_title_chars - suffix.size()) + suffix;
+  }
+}
+
+/// Where a metrics CSV's varied keys are: between `held` and `ay_limit`.
+std::vector<int> metrics_keys(const std::vector<std::string>& header) {
+  std::vector<int> keys;
+  const auto held = std::find(header.begin(), header.end(), "held");
+  const auto limit = std::find(header.begin(), header.end(), "ay_limit");
+  if (held == header.end() || limit <= held) return keys;
+  for (auto it = held + 1; it != limit; ++it) keys.push_back(static_cast<int>(it - header.begin()));
+  return keys;
+}
+
+/// A metrics CSV: one line per manoeuvre (and value of the other varied
+/// keys), the metric `y_option` against the varied key `x_option`, each
+/// point marked.
+CurveTable read_metrics_table(const std::vector<std::string>& header, CsvRows rows, const std::string& y_option,
+                              const std::string& x_option) {
+  auto column = [&](const std::string& name) -> int {
+    const auto it = std::find(header.begin(), header.end(), name);
+    return it == header.end() ? -1 : static_cast<int>(it - header.begin());
+  };
+  const std::vector<int> keys = metrics_keys(header);
+  std::string key_list;
+  for (int k : keys) key_list += (key_list.empty() ? "" : ", ") + printable_line(header[k]);
+  if (key_list.empty()) key_list = "none: vary a key with --vary";
+  const Axis x = axis_of(x_option), y = axis_of(y_option);
+  const int c_x = column(x.column), c_y = column(y.column);
+  if (c_x < 0) {
+    bad_input("a metrics CSV is drawn against a varied key: --x KEY (no column \"" + printable_line(x.column) +
+              "\"; its varied keys: " + key_list + ")");
+  }
+  if (c_y < 0) {
+    bad_input("the metrics CSV has no column \"" + printable_line(y.column) +
+              "\"; --y names a metric such as ay_limit, ay_stability_loss or understeer_gradient_0_deg_per_g");
+  }
+  const int c_man = column("manoeuvre"), c_held = column("held");
+  CurveTable table;
+  table.metrics = true;
+  table.x_column = x.column;
+  table.y_column = y.column;
+  table.x_label = x.label;
+  table.y_label = y.label;
+  table.x_enhanced = x.enhanced;
+  table.y_enhanced = y.enhanced;
+  std::map<std::string, std::size_t> index_of;  // manoeuvre, held and the other keys -> series
+  std::vector<std::string> f;
+  while (rows.next(f)) {
+    double xv = 0.0, yv = 0.0;
+    std::string group, name;
+    double held = 0.0;
+    if (c_man >= 0 && c_held >= 0 && parse_double(f[c_held], held)) name = held_label(f[c_man], held);
+    if (name.empty()) name = "all curves";
+    group = name;
+    for (int k : keys) {
+      if (k == c_x) continue;
+      group += "\n" + f[k];
+      name += ", " + header[k] + " = " + f[k];
+    }
+    auto found = index_of.find(group);
+    if (found == index_of.end()) {
+      if (table.series.size() == PlotLimits::max_curves) {
+        bad_input("the CSV holds more than " + std::to_string(PlotLimits::max_curves) +
+                  " lines; one picture draws at most that many");
+      }
+      PlotSeries s;
+      s.id = static_cast<long long>(table.series.size());
+      s.name = bounded_title(name);
+      s.marked = true;
+      found = index_of.emplace(group, table.series.size()).first;
+      table.series.push_back(std::move(s));
+    }
+    if (!parse_double(f[c_x], xv) || !parse_double(f[c_y], yv)) continue;  // e.g. no fold: no ay_limit
+    table.series[found->second].points.emplace_back(xv * x.scale, yv * y.scale);
+  }
+  if (table.series.empty()) bad_input("the CSV holds no curve");
+  std::size_t numbers = 0;
+  for (PlotSeries& s : table.series) {
+    std::stable_sort(s.points.begin(), s.points.end());
+    numbers += s.points.size();
+  }
+  if (numbers == 0) bad_input("the column \"" + printable_line(y.column) + "\" holds no number to draw");
+  name_curves(table);
+  return table;
+}
+
+}  // namespace
+
+CurveTable read_curve_table(std::string_view text, const std::string& y_option, const std::string& x_option) {
   if (text.size() >= 3 && text.compare(0, 3, "\xEF\xBB\xBF") == 0) text.remove_prefix(3);  // UTF-8 byte-order mark
   std::size_t at = 0;
   std::string_view line;
@@ -302,19 +546,29 @@ CurveTable read_curve_table(std::string_view text, const std::string& y_option) 
     const auto it = std::find(header.begin(), header.end(), name);
     return it == header.end() ? -1 : static_cast<int>(it - header.begin());
   };
-  const Axis y = ordinate(y_option);
+  CsvRows rows(text, at, header.size());
+  if (column("ay") < 0 && column("point") < 0 && column("ay_limit") >= 0) {
+    return read_metrics_table(header, rows, y_option, x_option);
+  }
+  const Axis y = axis_of(y_option), x = axis_of(x_option);
   CurveTable table;
+  table.x_column = x.column;
   table.y_column = y.column;
+  table.x_label = x.label;
   table.y_label = y.label;
-  const int c_curve = column("curve"), c_ay = column("ay"), c_y = column(y.column);
-  for (const auto& [index, name] : {std::pair<int, std::string>{c_curve, "curve"}, {c_ay, "ay"}, {c_y, y.column}}) {
+  table.x_enhanced = x.enhanced;
+  table.y_enhanced = y.enhanced;
+  const int c_curve = column("curve"), c_x = column(x.column), c_y = column(y.column);
+  for (const auto& [index, name] : {std::pair<int, std::string>{c_curve, "curve"}, {c_x, x.column}, {c_y, y.column}}) {
     if (index < 0) {
       bad_input("the CSV has no column \"" + printable_line(name) +
-                "\"; plot reads the curves of `cornering sweep` or `paper`");
+                "\"; plot reads the curves of `cornering sweep` or `paper`, or a `cornering metrics` table");
     }
   }
+  const int c_y2 = y.second.empty() ? -1 : column(y.second);
   const int c_point = column("point"), c_man = column("manoeuvre"), c_held = column("held"), c_tyre = column("tyre");
-  const int c_vehicle = column("vehicle"), c_differential = column("differential");
+  const int c_vehicle = column("vehicle"), c_differential = column("differential"), c_stable = column("stable");
+  const int c_ay = column("ay");
   // Study columns: whatever follows `point`, but the model's labels.
   std::vector<int> c_study;
   if (c_point >= 0) {
@@ -322,23 +576,27 @@ CurveTable read_curve_table(std::string_view text, const std::string& y_option) 
       if (i != c_tyre && i != c_vehicle && i != c_differential) c_study.push_back(i);
     }
   }
+  std::vector<std::string> study_keys;
+  for (int c : c_study) study_keys.push_back(header[c]);
 
   std::map<long long, std::size_t> index_of;  // curve id -> position in table.series
+  // Per curve: the varied keys' values, manoeuvre and held value (for the
+  // colour gradient), the second column (xi22), and the ay of largest size
+  // (which side is inner).
+  std::vector<std::vector<double>> study_values;
+  std::vector<std::string> manoeuvres;
+  std::vector<double> held_values, widest_ay;
+  std::vector<std::vector<std::pair<double, double>>> second;
+  std::vector<bool> two_lines;
   std::vector<std::string> f;
-  std::size_t row = 1;
-  while (next_line(text, at, line)) {
-    ++row;
-    if (line.empty()) continue;
-    if (!split_fields(line, f)) bad_input("CSV row " + std::to_string(row) + " has a quoted field that is not closed");
-    if (f.size() != header.size()) {
-      bad_input("CSV row " + std::to_string(row) + " has " + std::to_string(f.size()) + " fields, the header " +
-                std::to_string(header.size()));
-    }
+  while (rows.next(f)) {
     long long id = 0;
-    double ay = 0, value = 0;
-    if (!parse_curve_id(f[c_curve], id) || !parse_double(f[c_ay], ay)) {
-      bad_input("CSV row " + std::to_string(row) + ": curve must be an integer and ay a number");
+    double xv = 0, value = 0;
+    if (!parse_curve_id(f[c_curve], id) || !parse_double(f[c_x], xv)) {
+      bad_input("CSV row " + std::to_string(rows.row()) + ": curve must be an integer and " +
+                printable_line(x.column) + " a number");
     }
+    xv *= x.scale;
     auto found = index_of.find(id);
     if (found == index_of.end()) {
       if (table.series.size() == PlotLimits::max_curves) {
@@ -348,72 +606,188 @@ CurveTable read_curve_table(std::string_view text, const std::string& y_option) 
       PlotSeries s;
       s.id = id;
       double held = 0;
-      if (c_man >= 0 && c_held >= 0 && parse_double(f[c_held], held)) s.title = held_label(f[c_man], held);
-      if (s.title.empty()) s.title = "curve " + std::to_string(id);
+      if (c_man >= 0 && c_held >= 0 && parse_double(f[c_held], held)) s.name = held_label(f[c_man], held);
+      if (s.name.empty()) s.name = "curve " + std::to_string(id);
+      std::vector<double> values;
       for (int c : c_study) {
-        s.title += ", " + header[c] + " = " + f[c];
-        if (s.title.size() > PlotLimits::max_title_chars) break;
+        values.push_back(number_or_nan(f[c]));
+        if (s.name.size() <= PlotLimits::max_title_chars) s.name += ", " + header[c] + " = " + f[c];
       }
-      s.title = bounded_title(s.title);
-      s.base = s.title;
+      s.name = bounded_title(s.name);
       if (c_tyre >= 0) {
         s.tyre = f[c_tyre].substr(0, 64);
         s.dashed = s.tyre.rfind("linear", 0) == 0;
-        s.title = bounded_title(s.title + " (" + s.tyre + ")");
       }
+      if (c_vehicle >= 0) s.vehicle = f[c_vehicle].substr(0, 64);
+      if (c_differential >= 0) s.differential = f[c_differential].substr(0, 64);
+      study_values.push_back(std::move(values));
+      manoeuvres.push_back(c_man >= 0 ? f[c_man].substr(0, 64) : std::string());
+      held_values.push_back(c_held >= 0 ? number_or_nan(f[c_held]) : std::nan(""));
+      widest_ay.push_back(0.0);
+      second.emplace_back();
+      two_lines.push_back(false);
       found = index_of.emplace(id, table.series.size()).first;
       table.series.push_back(std::move(s));
     }
-    PlotSeries& s = table.series[found->second];
+    const std::size_t k = found->second;
+    PlotSeries& s = table.series[k];
     const bool fold = c_point >= 0 && f[c_point] == "fold";
+    if (fold && !std::isfinite(s.fold_x)) s.fold_x = xv;
     if (!parse_double(f[c_y], value) || !std::isfinite(value * y.scale)) {  // e.g. the understeer gradient at a fold
       if (fold && s.before_fold == 0) s.before_fold = s.points.size();
       continue;
     }
-    s.points.emplace_back(ay, value * y.scale);
-    const bool clutch_switch = c_point >= 0 && (f[c_point] == "stick" || f[c_point] == "slip");
-    if (clutch_switch) table.switches.emplace_back(ay, value * y.scale);
-    if (fold) {
-      table.folds.emplace_back(ay, value * y.scale);
-      if (s.before_fold == 0) s.before_fold = s.points.size();
+    value *= y.scale;
+    double value2 = value;
+    if (c_y2 >= 0 && parse_double(f[c_y2], value2) && std::isfinite(value2 * y.scale)) {
+      value2 *= y.scale;
+      if (value2 != value) two_lines[k] = true;
+    } else {
+      value2 = value;
     }
+    double ay = 0.0;
+    if (c_ay >= 0 && parse_double(f[c_ay], ay) && std::abs(ay) > std::abs(widest_ay[k])) widest_ay[k] = ay;
+    s.points.emplace_back(xv, value);
+    second[k].emplace_back(xv, value2);
+    const std::string point = c_point >= 0 ? f[c_point] : std::string();
+    // A located stability point is the boundary itself: it ends the run it
+    // closes, so that the other kind starts exactly there.
+    const bool boundary = point == "stability" && !s.stable.empty();
+    s.stable.push_back(boundary ? s.stable.back() : c_stable < 0 || f[c_stable] != "0");
+    for (const double v : value2 != value ? std::vector<double>{value, value2} : std::vector<double>{value}) {
+      if (point == "stick" || point == "slip") table.switches.emplace_back(xv, v);
+      if (point == "stability") table.stability.emplace_back(xv, v);
+      if (fold) table.folds.emplace_back(xv, v);
+    }
+    if (fold && s.before_fold == 0) s.before_fold = s.points.size();
   }
   if (table.series.empty()) bad_input("the CSV holds no curve");
-  // The tyre in the legend only where the curves' tyres differ (the paper's figures).
-  bool one_tyre = true;
-  for (const PlotSeries& s : table.series) one_tyre = one_tyre && s.tyre == table.series.front().tyre;
-  if (one_tyre) {
-    for (PlotSeries& s : table.series) s.title = s.base;
-  }
   std::size_t numbers = 0;
   for (const PlotSeries& s : table.series) numbers += s.points.size();
   if (numbers == 0) bad_input("the column \"" + printable_line(y.column) + "\" holds no number to draw");
+  choose_colour_key(table, study_keys, study_values, manoeuvres, held_values);
+  // --y xi: both rear wheels where they differ (open, limited-slip), one line where they do not (locked).
+  if (std::find(two_lines.begin(), two_lines.end(), true) != two_lines.end()) {
+    if (table.series.size() * 2 > PlotLimits::max_curves) {
+      bad_input("the CSV holds more than " + std::to_string(PlotLimits::max_curves / 2) +
+                " curves with two rear wheels; one picture draws at most that many");
+    }
+    std::vector<PlotSeries> both;
+    for (std::size_t k = 0; k < table.series.size(); ++k) {
+      PlotSeries& s = table.series[k];
+      if (!two_lines[k]) {
+        both.push_back(std::move(s));
+        continue;
+      }
+      // In a left turn (ay > 0) the left wheel (21) is the inner one.
+      const bool left_inner = widest_ay[k] >= 0.0;
+      PlotSeries other = s;
+      other.points = std::move(second[k]);
+      s.wheel = left_inner ? "inner" : "outer";
+      other.wheel = left_inner ? "outer" : "inner";
+      both.push_back(std::move(s));
+      both.push_back(std::move(other));
+    }
+    table.series = std::move(both);
+    table.y_label = "rear wheel spin ξ_{21}, ξ_{22} [-]";
+  }
+  name_curves(table);
   return table;
 }
 
 void append_curve_table(CurveTable& into, CurveTable from, const std::string& label) {
-  if (from.y_column != into.y_column) {
+  if (into.series.empty()) {
+    into.x_column = from.x_column;
+    into.y_column = from.y_column;
+    into.x_label = from.x_label;
+    into.y_label = from.y_label;
+    into.x_enhanced = from.x_enhanced;
+    into.y_enhanced = from.y_enhanced;
+    into.metrics = from.metrics;
+    into.colour_key = from.colour_key;  // one study may keep its gradient
+  } else {
+    into.colour_key.clear();  // several files: a legend tells them apart
+  }
+  if (from.y_column != into.y_column || from.x_column != into.x_column) {
     throw PlotError(PlotError::Kind::bad_input, "the files draw different columns: " + printable_line(into.y_column) +
                                                     " and " + printable_line(from.y_column));
   }
+  if (from.metrics != into.metrics) {
+    throw PlotError(PlotError::Kind::bad_input, "the files are of different kinds: curves and metrics");
+  }
+  if (into.y_label != from.y_label) into.y_label = from.y_label.find("ξ_{21}") != std::string::npos ? from.y_label : into.y_label;
   if (into.series.size() + from.series.size() > PlotLimits::max_curves) {
     throw PlotError(PlotError::Kind::bad_input, "the files hold more than " + std::to_string(PlotLimits::max_curves) +
                                                     " curves; one picture draws at most that many");
   }
   // The label is what tells the files apart: it is kept whole, and the
   // entry before it shortened if the two would be too long.
-  const std::string suffix = label.empty() ? std::string() : ", " + bounded_to(label, PlotLimits::max_title_chars / 2);
-  auto with_label = [&](const std::string& text) {
-    return bounded_to(text, PlotLimits::max_title_chars - suffix.size()) + suffix;
-  };
+  const std::string kept = label.empty() ? std::string() : bounded_to(label, PlotLimits::max_title_chars / 2);
   for (PlotSeries& s : from.series) {
-    s.title = with_label(s.title);
-    s.base = with_label(s.base);
+    s.label = kept;
     into.series.push_back(std::move(s));
   }
   into.folds.insert(into.folds.end(), from.folds.begin(), from.folds.end());
   into.switches.insert(into.switches.end(), from.switches.begin(), from.switches.end());
+  into.stability.insert(into.stability.end(), from.stability.begin(), from.stability.end());
+  name_curves(into);
 }
+
+namespace {
+
+/// The frame's lower and upper bound for one axis: the automatic ones
+/// (NaN: none) overridden by the options' bounds. "*" where neither is
+/// known, or where an automatic bound would cross a given one.
+std::string range_text(double lo, double hi, const std::optional<double>& given_lo,
+                       const std::optional<double>& given_hi) {
+  if (given_lo) lo = *given_lo;
+  if (given_hi) hi = *given_hi;
+  if (std::isfinite(lo) && std::isfinite(hi) && !(lo < hi)) {
+    if (!given_lo) lo = NAN;
+    if (!given_hi) hi = NAN;
+  }
+  std::ostringstream out;
+  out.precision(10);
+  out << "[";
+  if (std::isfinite(lo)) out << lo; else out << "*";
+  out << ":";
+  if (std::isfinite(hi)) out << hi; else out << "*";
+  out << "]";
+  return out.str();
+}
+
+/// The points of `s` as runs of stable and unstable parts: the datablock
+/// lines of each kind, runs separated by a "nan nan" line (a gap in the
+/// line). A point where the kind changes is in both runs, so that the line
+/// is continuous. An edge between two points is unstable when its later
+/// point is (read_curve_table gives a located stability point the kind of
+/// the run it ends).
+void stable_runs(const PlotSeries& s, std::ostringstream& stable, std::ostringstream& unstable,
+                 bool& any_stable, bool& any_unstable) {
+  any_stable = any_unstable = false;
+  const auto& p = s.points;
+  auto is_stable = [&](std::size_t i) { return s.stable.size() != p.size() || s.stable[i]; };
+  if (p.size() == 1) {
+    (is_stable(0) ? stable : unstable) << p[0].first << " " << p[0].second << "\n";
+    (is_stable(0) ? any_stable : any_unstable) = true;
+    return;
+  }
+  int current = -1;  // kind of the run being written: 1 stable, 0 unstable
+  for (std::size_t i = 1; i < p.size(); ++i) {
+    const int kind = is_stable(i) ? 1 : 0;
+    std::ostringstream& out = kind ? stable : unstable;
+    bool& any = kind ? any_stable : any_unstable;
+    if (kind != current) {
+      if (any) out << "nan nan\n";
+      out << p[i - 1].first << " " << p[i - 1].second << "\n";
+      any = true;
+      current = kind;
+    }
+    out << p[i].first << " " << p[i].second << "\n";
+  }
+}
+
+}  // namespace
 
 std::string gnuplot_script(const CurveTable& table, const PlotOptions& options, bool png) {
   // The script holds numbers we formatted and strings through gnuplot_quote,
@@ -424,6 +798,11 @@ std::string gnuplot_script(const CurveTable& table, const PlotOptions& options, 
   gp << "set terminal " << (png ? "pngcairo" : "svg") << " size " << options.width << "," << options.height
      << " enhanced font 'sans,11' background rgb 'white'\n";
   gp << "set output\n";  // standard output: a memory file of ours
+  // Many curves of one study: a colour gradient over the varied value and a
+  // colour bar, instead of a legend entry each.
+  const bool gradient =
+      !table.colour_key.empty() && table.series.size() > PlotLimits::max_legend_curves &&
+      std::all_of(table.series.begin(), table.series.end(), [](const PlotSeries& s) { return std::isfinite(s.colour_value); });
   // Legend entries say what tells the curves apart: a part every entry starts
   // with (the manoeuvre of a study, "u = 20 m/s, ") moves into the title.
   std::vector<std::string> entries;
@@ -441,28 +820,62 @@ std::string gnuplot_script(const CurveTable& table, const PlotOptions& options, 
       for (std::string& e : entries) e.erase(0, head.size());
     }
   }
+  if (gradient && shared.empty() && options.title.empty()) {
+    // No entries: a manoeuvre the curves share still belongs in the title.
+    const std::string first = table.series.front().name.substr(0, table.series.front().name.find(", "));
+    const bool same = std::all_of(table.series.begin(), table.series.end(), [&](const PlotSeries& s) {
+      return s.name.compare(0, first.size(), first) == 0 &&
+             (s.name.size() == first.size() || s.name.compare(first.size(), 2, ", ") == 0);
+    });
+    if (same && first.rfind("curve ", 0) != 0) shared = first;
+  }
   for (const std::string& e : entries) longest = std::max(longest, e.size());
   std::string title = options.title;
   if (title.empty()) {
-    if (table.y_column == "delta_minus_l_rho") {
+    // The axis label without its enhanced-text markup (M_{z2} -> Mz2): the title is not enhanced.
+    auto plain = [](const std::string& label, bool enhanced) { return enhanced ? plain_text(label) : label; };
+    if (table.y_column == "delta_minus_l_rho" && table.x_column == "ay") {
       title = "Handling diagram";
-    } else {  // the axis label without its enhanced-text markup (M_{z2} -> Mz2): the title is not enhanced
-      for (std::size_t i = 0; i < table.y_label.size(); ++i) {
-        const char c = table.y_label[i];
-        if ((c == '_' || c == '^') && i + 1 < table.y_label.size() && table.y_label[i + 1] == '{') continue;
-        if (c == '{' || c == '}') continue;
-        title += c;
-      }
+    } else if (table.y_column == "understeer_gradient") {
+      title = "Understeer gradient K [deg/g]";
+    } else {
+      title = plain(table.y_label, table.y_enhanced);
     }
-    if (!shared.empty()) title += ": " + shared;
+    if (table.metrics) title += " against " + table.x_column;
+    std::string what = table.model;
+    if (!shared.empty()) what += (what.empty() ? "" : ", ") + shared;
+    if (!what.empty()) title += ": " + what;
   }
   gp << "set title " << gnuplot_quote(title) << " noenhanced\n";
-  gp << "set xlabel " << gnuplot_quote(table.x_label) << "\n";
-  // The label is enhanced text (M_{z2}) only when it is one of ours.
-  const bool own_label = table.y_label.find("(SI units)") == std::string::npos;
-  gp << "set ylabel " << gnuplot_quote(table.y_label) << (own_label ? "" : " noenhanced") << "\n";
-  // Many or long entries go under the plot, so that the data keep the width.
-  gp << "set grid\nset key " << (entries.size() > 6 || longest > 28 ? "below box" : "outside right top box") << "\n";
+  // Labels are enhanced text (M_{z2}) only when they are ours.
+  auto enhanced = [](const std::string& label, bool flag) {
+    return flag && label.find("(SI units)") == std::string::npos;
+  };
+  gp << "set xlabel " << gnuplot_quote(table.x_label) << (enhanced(table.x_label, table.x_enhanced) ? "" : " noenhanced")
+     << "\n";
+  gp << "set ylabel " << gnuplot_quote(table.y_label) << (enhanced(table.y_label, table.y_enhanced) ? "" : " noenhanced")
+     << "\n";
+  gp << "set grid\n";
+  if (gradient) {
+    double lo = INFINITY, hi = -INFINITY;
+    for (const PlotSeries& s : table.series) {
+      lo = std::min(lo, s.colour_value);
+      hi = std::max(hi, s.colour_value);
+    }
+    if (!(lo < hi)) hi = lo + 1.0;
+    // Dark blue over teal and green to a dark yellow: every colour legible on white.
+    gp << "set palette defined (0 '#30123b', 0.25 '#3b528b', 0.5 '#21918c', 0.75 '#5ec962', 1 '#b8a000')\n";
+    gp.precision(10);
+    gp << "set cbrange [" << lo << ":" << hi << "]\n";
+    gp << "set cblabel " << gnuplot_quote(table.colour_key) << " noenhanced\n";
+    gp << "set colorbox vertical user origin graph 1.02, 0 size graph 0.03, 1\n";
+    gp << "set rmargin 14\n";
+    // The key keeps only the markers and line kinds; the colour bar names the curves.
+    gp << "set key below box\n";
+  } else {
+    // Many or long entries go under the plot, so that the data keep the width.
+    gp << "set key " << (entries.size() > 6 || longest > 28 ? "below box" : "outside right top box") << "\n";
+  }
   // Frame the curves up to their folds: past a fold a curve runs far off (a
   // drift with counter-steer) and would squash the part people read.
   double lo = INFINITY, hi = -INFINITY, xmax = -INFINITY, xmin = INFINITY;
@@ -477,45 +890,108 @@ std::string gnuplot_script(const CurveTable& table, const PlotOptions& options, 
       }
     }
   }
+  if (table.y_column == "understeer_gradient") {
+    // K grows without bound towards each fold (and the continuation puts
+    // many points there): frame the finite part, the points farther than 5 %
+    // of the fold's abscissa from it.
+    double klo = INFINITY, khi = -INFINITY;
+    for (const PlotSeries& s : table.series) {
+      const std::size_t n = s.before_fold ? s.before_fold : s.points.size();
+      for (std::size_t i = 0; i < n; ++i) {
+        if (std::isfinite(s.fold_x) && std::abs(s.points[i].first - s.fold_x) <= 0.05 * std::abs(s.fold_x)) continue;
+        klo = std::min(klo, s.points[i].second);
+        khi = std::max(khi, s.points[i].second);
+      }
+    }
+    if (klo <= khi) {
+      lo = klo;
+      hi = khi;
+    }
+  }
+  double ylo = NAN, yhi = NAN;
   if (std::isfinite(lo) && std::isfinite(hi)) {
     const double pad = std::max(0.25 * (hi - lo), 1e-9 + 1e-6 * std::max(std::abs(lo), std::abs(hi)));
-    gp << "set yrange [" << lo - pad << ":" << hi + pad << "]\n";
+    ylo = lo - pad;
+    yhi = hi + pad;
   }
-  if (std::isfinite(xmin) && xmin >= 0.0 && xmax > 0.0) gp << "set xrange [0:" << 1.05 * xmax << "]\n";
+  gp << "set yrange " << range_text(ylo, yhi, options.y_min, options.y_max) << "\n";
+  double xlo = NAN, xhi = NAN;
+  if (table.x_column == "ay" && std::isfinite(xmin) && xmin >= 0.0 && xmax > 0.0) {
+    xlo = 0.0;
+    xhi = 1.05 * xmax;
+  }
+  if (std::isfinite(xlo) || options.x_min || options.x_max) {
+    gp << "set xrange " << range_text(xlo, xhi, options.x_min, options.x_max) << "\n";
+  }
   gp.precision(10);
+  std::vector<bool> has_stable(table.series.size()), has_unstable(table.series.size());
   for (std::size_t i = 0; i < table.series.size(); ++i) {
-    gp << "$c" << i << " << EOD\n";
-    for (const auto& [x, v] : table.series[i].points) gp << x << " " << v << "\n";
-    gp << "EOD\n";
+    std::ostringstream stable, unstable;
+    stable.precision(10);
+    unstable.precision(10);
+    bool any_stable = false, any_unstable = false;
+    stable_runs(table.series[i], stable, unstable, any_stable, any_unstable);
+    has_stable[i] = any_stable;
+    has_unstable[i] = any_unstable;
+    if (any_stable) gp << "$c" << i << " << EOD\n" << stable.str() << "EOD\n";
+    if (any_unstable) gp << "$u" << i << " << EOD\n" << unstable.str() << "EOD\n";
   }
-  if (!table.folds.empty()) {
-    gp << "$folds << EOD\n";
-    for (const auto& [x, v] : table.folds) gp << x << " " << v << "\n";
+  auto datablock = [&](const char* name, const std::vector<std::pair<double, double>>& points) {
+    if (points.empty()) return;
+    gp << "$" << name << " << EOD\n";
+    for (const auto& [x, v] : points) gp << x << " " << v << "\n";
     gp << "EOD\n";
-  }
-  if (!table.switches.empty()) {
-    gp << "$switches << EOD\n";
-    for (const auto& [x, v] : table.switches) gp << x << " " << v << "\n";
-    gp << "EOD\n";
-  }
-  // One colour per manoeuvre; linear tyres dashed, Magic Formula solid.
+  };
+  datablock("folds", table.folds);
+  datablock("stability", table.stability);
+  datablock("switches", table.switches);
+  // One colour per manoeuvre (or a gradient over the varied value); linear
+  // tyres dashed, Magic Formula solid, the outer rear wheel's spin dash-dotted;
+  // unstable parts thin and dotted in the curve's colour.
   std::vector<std::string> bases;
-  gp << "plot ";
+  std::vector<std::string> colour(table.series.size());
   for (std::size_t i = 0; i < table.series.size(); ++i) {
     const PlotSeries& s = table.series[i];
+    if (gradient) {
+      std::ostringstream c;
+      c.precision(10);
+      c << "palette cb " << s.colour_value;
+      colour[i] = c.str();
+      continue;
+    }
     auto it = std::find(bases.begin(), bases.end(), s.base);
-    const std::size_t colour = static_cast<std::size_t>(it - bases.begin());
+    colour[i] = std::to_string(it - bases.begin() + 1);
     if (it == bases.end()) bases.push_back(s.base);
-    const bool dashed = s.dashed;
-    gp << (i ? ", \\\n     " : "") << "$c" << i << " using 1:2 with lines lw 2 lc " << colour + 1 << " dt "
-       << (dashed ? 2 : 1) << " title " << gnuplot_quote(entries[i]) << " noenhanced";
   }
-  if (!table.folds.empty()) gp << ", \\\n     $folds using 1:2 with points pt 7 ps 1.3 lc rgb 'black' title 'fold'";
+  std::vector<std::string> items;
+  for (std::size_t i = 0; i < table.series.size(); ++i) {
+    const PlotSeries& s = table.series[i];
+    const bool outer = s.wheel == "outer";
+    const int dash = !has_stable[i] ? 3 : outer ? (s.dashed ? 5 : 4) : (s.dashed ? 2 : 1);
+    const std::string name = (has_stable[i] ? "$c" : "$u") + std::to_string(i);
+    std::string item = name + " using 1:2 with " + (s.marked ? "linespoints pt 7 ps 0.8" : "lines") + " lw " +
+                       (has_stable[i] ? "2" : "1.2") + " lc " + colour[i] + " dt " + std::to_string(dash);
+    item += gradient ? std::string(" notitle") : " title " + gnuplot_quote(entries[i]) + " noenhanced";
+    items.push_back(item);
+  }
+  bool unstable = false;
+  for (std::size_t i = 0; i < table.series.size(); ++i) {
+    if (!has_stable[i] || !has_unstable[i]) continue;
+    unstable = true;
+    items.push_back("$u" + std::to_string(i) + " using 1:2 with lines lw 1.2 lc " + colour[i] + " dt 3 notitle");
+  }
+  unstable = unstable || std::find(has_stable.begin(), has_stable.end(), false) != has_stable.end();
+  if (unstable) items.push_back("keyentry with lines lw 1.2 dt 3 lc rgb 'black' title 'unstable (thin dotted)'");
+  if (!table.folds.empty()) items.push_back("$folds using 1:2 with points pt 7 ps 1 lc rgb 'black' title 'fold'");
+  if (!table.stability.empty()) {
+    items.push_back("$stability using 1:2 with points pt 8 ps 1.2 lw 1.5 lc rgb 'black' title 'stability changes'");
+  }
   if (!table.switches.empty()) {
-    gp << ", \\\n     $switches using 1:2 with points pt 6 ps 1.6 lw 2 lc rgb 'black' title 'clutch sticks or slips'";
+    items.push_back("$switches using 1:2 with points pt 6 ps 1.6 lw 2 lc rgb 'black' title 'clutch sticks or slips'");
   }
+  gp << "plot ";
+  for (std::size_t i = 0; i < items.size(); ++i) gp << (i ? ", \\\n     " : "") << items[i];
   gp << "\nunset output\n";
-
   return gp.str();
 }
 
@@ -533,7 +1009,7 @@ void check_plot_output(const std::string& output) {
 
 void plot_curves(const std::string& csv_text, const std::string& output, const PlotOptions& options) {
   check_plot_output(output);
-  plot_table(read_curve_table(csv_text, options.y), output, options);
+  plot_table(read_curve_table(csv_text, options.y, options.x), output, options);
 }
 
 void plot_table(const CurveTable& table, const std::string& output, const PlotOptions& options) {

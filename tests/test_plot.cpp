@@ -24,6 +24,25 @@ std::map<int, std::string> svg_plot_groups(const std::string& svg) {
   return groups;
 }
 
+/// The <title> of each plot group, in order ("" for an item without a key entry).
+std::vector<std::string> group_titles(const std::string& svg) {
+  std::vector<std::string> titles;
+  for (const auto& [n, g] : svg_plot_groups(svg)) {
+    std::smatch m;
+    const bool found = std::regex_search(g, m, std::regex("<title>([^<]*)</title>"));
+    const std::string t = found ? m[1].str() : std::string();
+    titles.push_back(t == "gnuplot_plot_" + std::to_string(n) ? std::string() : t);
+  }
+  return titles;
+}
+
+/// The stroke colour and dash pattern of a plot group's first line.
+std::pair<std::string, std::string> stroke_of(const std::string& group) {
+  std::smatch m;
+  if (!std::regex_search(group, m, std::regex("<path stroke='([^']*)'( stroke-dasharray='([^']*)')?"))) return {};
+  return {m[1].str(), m[3].str()};
+}
+
 std::size_t count(const std::string& text, const std::string& what) {
   std::size_t n = 0;
   for (std::size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + what.size())) ++n;
@@ -85,7 +104,11 @@ TEST_CASE("plot: the SVG has one plot group per curve and one for the folds", "[
   CHECK(svg.find("</svg>") != std::string::npos);
 
   const std::map<int, std::string> groups = svg_plot_groups(svg);
-  REQUIRE(groups.size() == 4);  // u = 10, 20, 30 m/s, then the fold markers
+  // u = 10, 20, 30 m/s, their unstable parts (past the stability loss, no key
+  // entry each), the one key entry for them, the folds, the stability points.
+  CHECK(group_titles(svg) == std::vector<std::string>{"u = 10 m/s", "u = 20 m/s", "u = 30 m/s", "", "", "",
+                                                       "unstable (thin dotted)", "fold", "stability changes"});
+  REQUIRE(groups.size() == 9);
   const char* titles[] = {"u = 10 m/s", "u = 20 m/s", "u = 30 m/s", "fold"};
   std::vector<std::string> colours;
   for (int i = 1; i <= 3; ++i) {
@@ -108,9 +131,17 @@ TEST_CASE("plot: the SVG has one plot group per curve and one for the folds", "[
   CHECK(colours[0] != colours[2]);
   // The fold group: one black marker per curve (each has exactly one fold),
   // plus the one in the key.
-  const std::string& folds = groups.at(4);
+  const std::string& folds = groups.at(8);
   CHECK(folds.find("<title>fold</title>") != std::string::npos);
   CHECK(count(folds, "<use ") == 3 + 1);
+  CHECK(count(groups.at(9), "<use ") == 3 + 1);  // one stability loss per curve
+  // Each unstable part: the curve's colour, dotted; the stable parts solid.
+  for (int i = 1; i <= 3; ++i) {
+    INFO("curve " << i);
+    CHECK(stroke_of(groups.at(i + 3)).first == colours[i - 1]);
+    CHECK_FALSE(stroke_of(groups.at(i + 3)).second.empty());
+    CHECK(stroke_of(groups.at(i)).second.empty());
+  }
 }
 
 TEST_CASE("plot: curves without a fold get no fold group", "[plot]") {
@@ -141,8 +172,12 @@ TEST_CASE("plot: the understeer gradient, empty at the folds, still draws every 
   const test::CliResult r = test::run_cli({"plot", csv, "-o", svg_file, "--y", "understeer_gradient"});
   INFO(r.err);
   REQUIRE(r.exit_code == 0);
-  // The fold rows have no value to draw, so there are no fold markers.
-  CHECK(svg_plot_groups(test::read_file(svg_file)).size() == 3);
+  // The fold rows have no value to draw, so there are no fold markers (but
+  // three curves, their unstable parts, and the stability points).
+  const std::vector<std::string> titles = group_titles(test::read_file(svg_file));
+  CHECK(titles.size() == 8);
+  CHECK(std::count(titles.begin(), titles.end(), "fold") == 0);
+  CHECK(titles.back() == "stability changes");
 }
 
 TEST_CASE("plot: a CSV without the needed columns fails clearly and writes nothing", "[plot]") {
@@ -182,7 +217,7 @@ TEST_CASE("plot: a CSV without the needed columns fails clearly and writes nothi
   // ... while another ordinate of the same file still plots.
   r = test::run_cli({"plot", no_ordinate, "-o", dir.file("beta.svg"), "--y", "beta"});
   CHECK(r.exit_code == 0);
-  CHECK(svg_plot_groups(test::read_file(dir.file("beta.svg"))).size() == 4);
+  CHECK(svg_plot_groups(test::read_file(dir.file("beta.svg"))).size() == 9);  // as the handling diagram
 
   r = test::run_cli({"plot", no_ordinate, "-o", dir.file("x.svg"), "--y", "no_such_column"});
   CHECK(r.exit_code == 2);
@@ -259,7 +294,8 @@ TEST_CASE("sweep --plot writes the CSV and the picture, and refuses a bad pictur
   INFO(r.err);
   REQUIRE(r.exit_code == 0);
   CHECK(test::parse_csv(test::read_file(csv)).rows.size() > 100);
-  CHECK(svg_plot_groups(test::read_file(svg_file)).size() == 3);  // two curves and their folds
+  CHECK(group_titles(test::read_file(svg_file)) ==  // two curves, their unstable parts, folds and stability losses
+        std::vector<std::string>{"u = 10 m/s", "u = 20 m/s", "", "", "unstable (thin dotted)", "fold", "stability changes"});
 
   const std::vector<std::string> before = folder_listing(dir.path());
   r = test::run_cli({"sweep", "--speed", "10,20", "-o", dir.file("other.csv"), "--plot", dir.file("curves.pdf")});
@@ -293,26 +329,23 @@ TEST_CASE("plot: several CSVs in one picture, told apart by --label, clutch swit
   REQUIRE(r.exit_code == 0);
   const std::string svg = test::read_file(svg_file);
   const std::map<int, std::string> groups = svg_plot_groups(svg);
-  // Every file's curve 0 is its own line; then the folds and the switch markers.
-  REQUIRE(groups.size() == 5);
-  // The shared manoeuvre moves into the title; the entries keep what differs.
-  CHECK(svg.find("Handling diagram: u = 20 m/s") != std::string::npos);
-  const char* titles[] = {"open", "limited-slip", "locked", "fold", "clutch sticks or slips"};
+  // Every file's curve 0 is its own line, then their unstable parts; then the
+  // folds, the stability points and the switch markers.
+  CHECK(group_titles(svg) == std::vector<std::string>{"open", "limited-slip", "locked", "", "", "",
+                                                       "unstable (thin dotted)", "fold", "stability changes",
+                                                       "clutch sticks or slips"});
+  REQUIRE(groups.size() == 10);
+  // What the files share (the car, the tyres, the manoeuvre) moves into the
+  // title; the differential differs, and the labels already say it.
+  CHECK(svg.find("Handling diagram: compact-rwd, magic-formula tyres, u = 20 m/s") != std::string::npos);
+  CHECK(svg.find("differential") == std::string::npos);
   std::vector<std::string> colours;
-  for (int i = 1; i <= 5; ++i) {
-    INFO("group " << i);
-    CHECK(groups.at(i).find(std::string("<title>") + titles[i - 1] + "</title>") != std::string::npos);
-    if (i <= 3) {
-      std::smatch m;
-      REQUIRE(std::regex_search(groups.at(i), m, std::regex("<path stroke='([^']*)'")));
-      colours.push_back(m[1].str());
-    }
-  }
+  for (int i = 1; i <= 3; ++i) colours.push_back(stroke_of(groups.at(i)).first);
   CHECK(colours[0] != colours[1]);
   CHECK(colours[1] != colours[2]);
   CHECK(colours[0] != colours[2]);
-  CHECK(count(groups.at(4), "<use ") == 3 + 1);  // one fold per curve, and the key's
-  CHECK(count(groups.at(5), "<use ") == 3 + 1);  // the bundled limited-slip differential switches three times
+  CHECK(count(groups.at(8), "<use ") == 3 + 1);   // one fold per curve, and the key's
+  CHECK(count(groups.at(10), "<use ") == 3 + 1);  // the bundled limited-slip differential switches three times
 
   // One label per file, or none (then the file names); the picture is never an input.
   const test::CliResult wrong = test::run_cli({"plot", open, lsd, "--label", "a", "-o", dir.file("x.svg")});
@@ -325,7 +358,8 @@ TEST_CASE("plot: several CSVs in one picture, told apart by --label, clutch swit
   CHECK(same.exit_code == 2);
   const test::CliResult other = test::run_cli({"plot", open, lsd, "--y", "Mz2", "-o", dir.file("m.svg")});
   CHECK(other.exit_code == 0);
-  CHECK(test::read_file(dir.file("m.svg")).find("Mz2 [N m]: u = 20 m/s") != std::string::npos);
+  CHECK(test::read_file(dir.file("m.svg")).find("Mz2 [N m]: compact-rwd, magic-formula tyres, u = 20 m/s") !=
+        std::string::npos);
 }
 
 TEST_CASE("sweep: every CSV names its vehicle, differential and tyre, so concatenated files stay readable", "[plot]") {

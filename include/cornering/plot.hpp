@@ -11,7 +11,9 @@
 #pragma once
 
 #include <atomic>
+#include <cmath>
 #include <cstddef>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -43,7 +45,13 @@ struct PlotOptions {
   /// understeer_gradient, beta, or any numeric column of the CSV. Angles are
   /// drawn in degrees, ay in m/s^2.
   std::string y = "delta_minus_l_rho";
-  std::string title;   ///< empty: a title from the manoeuvres
+  /// The abscissa: ay (default), any numeric column, or for a metrics CSV
+  /// (`cornering metrics`) a varied key.
+  std::string x = "ay";
+  /// The frame, either bound optional (`--xrange :5`); unset bounds come
+  /// from the curves. A bound given wins over the automatic frame.
+  std::optional<double> x_min, x_max, y_min, y_max;
+  std::string title;   ///< empty: a title from the quantity, the car and the manoeuvres
   int width = 960;     ///< pixels (PNG) or points (SVG)
   int height = 640;
   /// Checked while gnuplot runs: when it becomes true gnuplot is stopped and
@@ -59,6 +67,9 @@ struct PlotLimits {
   static constexpr std::size_t max_columns = 1024;
   static constexpr std::size_t max_curves = 2000;
   static constexpr std::size_t max_title_chars = 60;   ///< a longer legend entry is cut, with "..."
+  /// More curves than this of one study are coloured by the varied value,
+  /// with a colour bar instead of a legend entry each.
+  static constexpr std::size_t max_legend_curves = 8;
 };
 
 /// One curve of a curves CSV as it is drawn (the ordinate already scaled).
@@ -66,26 +77,53 @@ struct PlotSeries {
   long long id = 0;
   std::string title;  ///< legend entry (at most PlotLimits::max_title_chars)
   std::string base;   ///< the manoeuvre label: curves of different tyres share a colour
-  std::string tyre;
-  std::vector<std::pair<double, double>> points;  ///< (ay [m/s^2], ordinate)
+  std::string name;   ///< the curve's own part of the entry (manoeuvre, varied keys), before any file label
+  std::string label;  ///< the file's label (append_curve_table), kept whole at the entry's end
+  std::string vehicle, differential, tyre;  ///< the CSV's model columns (empty: not given)
+  std::string wheel;  ///< --y xi with two different rear wheels: "inner" or "outer"
+  std::vector<std::pair<double, double>> points;  ///< (abscissa, ordinate), both already scaled
+  /// Per point: false where the steady state is unstable (`stable` = 0),
+  /// drawn thin and dotted. Empty: every point stable.
+  std::vector<bool> stable;
   std::size_t before_fold = 0;  ///< points up to and with the first fold (0: no fold)
+  double fold_x = std::nan("");  ///< the abscissa of the first fold, also where the ordinate is empty there (K)
   bool dashed = false;          ///< drawn dashed (linear tyres, a simulated run)
+  bool marked = false;          ///< each point marked (a metric against a varied key)
+  /// The value of CurveTable::colour_key for this curve (NaN: none).
+  double colour_value = std::nan("");
 };
 
 /// What a curves CSV holds for one ordinate.
 struct CurveTable {
   std::string y_column;  ///< the CSV column drawn
   std::string y_label;   ///< the axis label
+  std::string x_column = "ay";  ///< the CSV column of the abscissa
   std::string x_label = "lateral acceleration a_y [m/s^2]";  ///< enhanced text of ours
+  /// Whether the labels are enhanced text of ours (M_{z2}); a column's own
+  /// name (rear_axle.roll_stiffness) is drawn as it is.
+  bool x_enhanced = true, y_enhanced = true;
   std::vector<PlotSeries> series;                ///< in order of first appearance
   std::vector<std::pair<double, double>> folds;  ///< fold points, drawn as dots
   std::vector<std::pair<double, double>> switches;  ///< a limited-slip clutch's stick and slip points, as circles
+  std::vector<std::pair<double, double>> stability;  ///< where `stable` changes (point = stability), as triangles
+  /// What colours the curves when they are more than
+  /// PlotLimits::max_legend_curves (the colour bar's label; empty: no
+  /// gradient, a legend entry per curve).
+  std::string colour_key;
+  /// The car, differential and tyres every curve shares, for the title
+  /// ("compact-rwd, locked differential, magic-formula tyres"); what differs
+  /// is in the legend entries instead.
+  std::string model;
+  bool metrics = false;  ///< read from a metrics CSV: one line per manoeuvre, a metric against a varied key
 };
 
 /// Reads a curves CSV (UTF-8, optionally with a byte-order mark, LF or CRLF
-/// line ends, fields optionally double-quoted) for the ordinate `y`. Throws
-/// PlotError(bad_input) naming the row or column at fault.
-CurveTable read_curve_table(std::string_view csv_text, const std::string& y);
+/// line ends, fields optionally double-quoted) for the ordinate `y` against
+/// the abscissa `x`. A metrics CSV (`cornering metrics`: no `ay` or `point`
+/// column, but `ay_limit`) gives one line per manoeuvre of the metric `y`
+/// against the varied key `x`. Throws PlotError(bad_input) naming the row or
+/// column at fault.
+CurveTable read_curve_table(std::string_view csv_text, const std::string& y, const std::string& x = "ay");
 
 /// Adds the curves of `from` (read from another CSV) to `into`, their legend
 /// entries and colours told apart by `label` (", label" after each entry).
