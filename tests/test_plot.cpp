@@ -426,3 +426,238 @@ TEST_CASE("plot: a file's label survives a long legend entry, and a given title 
   const std::string given = gnuplot_script(table, titled, false);
   CHECK(given.find("title 'u = 20 m/s, ") != std::string::npos);  // the entries keep the manoeuvre
 }
+
+namespace {
+
+/// A curves CSV of `n` curves of a study of `key`, two points each.
+std::string study_csv(int n, const std::string& key = "rear_axle.roll_stiffness") {
+  std::string csv = "curve,manoeuvre,held,ay,delta_minus_l_rho,stable,point,vehicle,differential,tyre," + key + "\n";
+  for (int i = 0; i < n; ++i) {
+    const std::string v = std::to_string(15000 + 1000 * i);
+    csv += std::to_string(i) + ",speed,20,0,0,1,start,car,locked,magic-formula," + v + "\n";
+    csv += std::to_string(i) + ",speed,20,1,0.01,1,end,car,locked,magic-formula," + v + "\n";
+  }
+  return csv;
+}
+
+/// The lines of datablock `name` in a gnuplot script.
+std::vector<std::string> datablock(const std::string& script, const std::string& name) {
+  std::vector<std::string> lines;
+  const std::size_t at = script.find("$" + name + " << EOD\n");
+  if (at == std::string::npos) return lines;
+  std::istringstream in(script.substr(script.find('\n', at) + 1));
+  std::string line;
+  while (std::getline(in, line) && line != "EOD") lines.push_back(line);
+  return lines;
+}
+
+}  // namespace
+
+TEST_CASE("plot: more than 8 curves of a study are coloured by the varied value, with a colour bar", "[plot]") {
+  using namespace cornering;
+  // 8 curves: a legend entry each, no palette.
+  const std::string eight = gnuplot_script(read_curve_table(study_csv(8), "delta_minus_l_rho"), {}, false);
+  CHECK(eight.find("palette") == std::string::npos);
+  CHECK(eight.find("title 'rear_axle.roll_stiffness = 22000'") != std::string::npos);
+  // 9 curves: the varied key colours them, the colour bar is labelled with it, no entry per curve.
+  const CurveTable nine = read_curve_table(study_csv(9), "delta_minus_l_rho");
+  CHECK(nine.colour_key == "rear_axle.roll_stiffness");
+  CHECK(nine.series[8].colour_value == 23000);
+  const std::string script = gnuplot_script(nine, {}, false);
+  CHECK(script.find("set cbrange [15000:23000]") != std::string::npos);
+  CHECK(script.find("set cblabel 'rear_axle.roll_stiffness' noenhanced") != std::string::npos);
+  CHECK(script.find("$c8 using 1:2 with lines lw 2 lc palette cb 23000 dt 1 notitle") != std::string::npos);
+  CHECK(script.find("title 'rear_axle.roll_stiffness = ") == std::string::npos);
+  CHECK(script.find("set title 'Handling diagram: car, locked differential, magic-formula tyres, u = 20 m/s'") !=
+        std::string::npos);
+  // A list of speeds is coloured by the speed; curves that share everything by their position.
+  std::string speeds = "curve,manoeuvre,held,ay,delta_minus_l_rho\n", same = speeds;
+  for (int i = 0; i < 10; ++i) {
+    speeds += std::to_string(i) + ",speed," + std::to_string(10 + i) + ",0,0\n";
+    same += std::to_string(i) + ",speed,20,0,0\n";
+  }
+  const CurveTable by_speed = read_curve_table(speeds, "delta_minus_l_rho");
+  CHECK(by_speed.colour_key == "u [m/s]");
+  CHECK(by_speed.series[9].colour_value == 19);
+  CHECK(read_curve_table(same, "delta_minus_l_rho").colour_key == "curve");
+  // Several files keep a legend: the colour alone would not tell them apart.
+  CurveTable two;
+  append_curve_table(two, read_curve_table(study_csv(9), "delta_minus_l_rho"), "a");
+  append_curve_table(two, read_curve_table(study_csv(9), "delta_minus_l_rho"), "b");
+  CHECK(gnuplot_script(two, {}, false).find("palette") == std::string::npos);
+
+  // The real thing: 12 curves of a sweep, 12 colours, one colour bar.
+  test::TempDir dir;
+  const std::string csv = dir.file("study.csv"), svg_file = dir.file("study.svg");
+  REQUIRE(test::run_cli({"sweep", "--speed", "20", "--vary", "rear_axle.roll_stiffness=15000:45000:12", "-o", csv})
+              .exit_code == 0);
+  const test::CliResult r = test::run_cli({"plot", csv, "-o", svg_file});
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  const std::string svg = test::read_file(svg_file);
+  const std::map<int, std::string> groups = svg_plot_groups(svg);
+  std::vector<std::string> colours;
+  for (int i = 1; i <= 12; ++i) colours.push_back(stroke_of(groups.at(i)).first);
+  std::sort(colours.begin(), colours.end());
+  CHECK(std::unique(colours.begin(), colours.end()) == colours.end());  // 12 different colours
+  const std::vector<std::string> titles = group_titles(svg);
+  CHECK(std::count(titles.begin(), titles.end(), "") == 24);  // 12 curves and their unstable parts, no entries
+  CHECK(svg.find(">rear_axle.roll_stiffness<") != std::string::npos);  // the colour bar's label
+}
+
+TEST_CASE("plot: unstable parts are their own line, continuous with the stable part at the stability point", "[plot]") {
+  using namespace cornering;
+  const std::string csv =
+      "curve,manoeuvre,held,ay,delta_minus_l_rho,stable,understeer_gradient,point\n"
+      "0,speed,20,0,0,1,0.001,start\n0,speed,20,4,0.02,1,0.002,regular\n0,speed,20,8,0.05,0,-0.001,stability\n"
+      "0,speed,20,9,0.03,0,,fold\n0,speed,20,8.5,-0.1,0,0.5,end\n";
+  const CurveTable table = read_curve_table(csv, "delta_minus_l_rho");
+  const std::string script = gnuplot_script(table, {}, false);
+  const std::vector<std::string> stable = datablock(script, "c0"), unstable = datablock(script, "u0");
+  REQUIRE(stable.size() == 3);
+  REQUIRE(unstable.size() == 3);
+  CHECK(stable.back().rfind("8 ", 0) == 0);    // the stability point ends the stable part ...
+  CHECK(unstable.front().rfind("8 ", 0) == 0); // ... and starts the unstable one
+  CHECK(datablock(script, "stability").size() == 1);
+  CHECK(datablock(script, "folds").size() == 1);
+  CHECK(script.find("$u0 using 1:2 with lines lw 1.2 lc 1 dt 3 notitle") != std::string::npos);
+  CHECK(script.find("$c0 using 1:2 with lines lw 2 lc 1 dt 1 title") != std::string::npos);
+  CHECK(script.find("with points pt 8") != std::string::npos);  // stability: open triangles, folds: dots (pt 7)
+  CHECK(script.find("$folds using 1:2 with points pt 7") != std::string::npos);
+  // Two unstable runs of one curve are one datablock with a gap between them.
+  const std::string twice = "curve,ay,delta_minus_l_rho,stable\n0,0,0,0\n0,1,0,0\n0,2,0,1\n0,3,0,0\n0,4,0,0\n";
+  const std::vector<std::string> runs = datablock(gnuplot_script(read_curve_table(twice, "delta_minus_l_rho"), {}, false), "u0");
+  CHECK(std::count(runs.begin(), runs.end(), "nan nan") == 1);
+  // Linear tyres stay dashed (dt 2), their unstable parts dotted (dt 3).
+  const std::string linear = "curve,ay,delta_minus_l_rho,stable,tyre\n0,0,0,1,linear\n0,1,0,1,linear\n0,2,0,0,linear\n";
+  const std::string l = gnuplot_script(read_curve_table(linear, "delta_minus_l_rho"), {}, false);
+  CHECK(l.find("$c0 using 1:2 with lines lw 2 lc 1 dt 2") != std::string::npos);
+  CHECK(l.find("$u0 using 1:2 with lines lw 1.2 lc 1 dt 3") != std::string::npos);
+}
+
+TEST_CASE("plot: the understeer gradient in deg/g, framed by its finite part; --yrange and --xrange win", "[plot]") {
+  using namespace cornering;
+  std::string csv = "curve,ay,understeer_gradient,point\n";
+  for (int i = 0; i <= 80; ++i) csv += "0," + std::to_string(0.1 * i) + ",0.004,regular\n";
+  for (double ay : {8.7, 8.8, 8.9, 8.95, 8.99}) csv += "0," + std::to_string(ay) + "," + std::to_string(0.004 / (9.0 - ay)) + ",regular\n";
+  csv += "0,9,,fold\n";
+  const CurveTable table = read_curve_table(csv, "understeer_gradient");
+  const double deg_per_g = 0.004 * 9.81 * 180 / 3.14159265358979;  // 2.25 deg/g
+  CHECK(table.series[0].points.front().second == Approx(deg_per_g));
+  CHECK(table.y_label.find("[deg/g]") != std::string::npos);
+  CHECK(table.y_label.find("g = 9.81") != std::string::npos);
+  const std::string script = gnuplot_script(table, {}, false);
+  std::smatch m;
+  REQUIRE(std::regex_search(script, m, std::regex("set yrange \\[([^:]*):([^\\]]*)\\]")));
+  CHECK(std::stod(m[2].str()) < 10 * deg_per_g);  // not the 1000 deg/g next to the fold
+  CHECK(std::stod(m[2].str()) > deg_per_g);
+  CHECK(script.find("set title 'Understeer gradient K [deg/g]'") != std::string::npos);
+  CHECK(script.find("deg/(m/s") == std::string::npos);
+  PlotOptions o;
+  o.y_max = 5;
+  o.x_min = 2;
+  const std::string framed = gnuplot_script(table, o, false);
+  CHECK(std::regex_search(framed, std::regex("set yrange \\[[-0-9.e]+:5\\]")));
+  CHECK(std::regex_search(framed, std::regex("set xrange \\[2:9\\.4[0-9]*\\]")));  // 1.05 times the last ay
+  o.y_min = 6;  // above the automatic upper bound: that one gives way
+  o.y_max.reset();
+  CHECK(gnuplot_script(table, o, false).find("set yrange [6:*]") != std::string::npos);
+}
+
+TEST_CASE("plot: --x, --xrange and --yrange; a bad range is a usage error naming the option", "[plot]") {
+  test::TempDir dir;
+  const std::string csv = dir.file("c.csv");
+  REQUIRE(test::run_cli({"sweep", "--speed", "20", "-o", csv}).exit_code == 0);
+  for (const char* bad : {"5:1", "1", "a:2", "1:2:3", "3:3"}) {
+    const test::CliResult r = test::run_cli({"plot", csv, "-o", dir.file("x.svg"), "--xrange", bad});
+    INFO(bad << ": " << r.err);
+    CHECK(r.exit_code == 2);
+    CHECK(r.err.find("--xrange: expected A:B with numbers A < B") != std::string::npos);
+  }
+  test::CliResult r = test::run_cli({"plot", csv, "-o", dir.file("x.svg"), "--yrange", "2:x"});
+  CHECK(r.exit_code == 2);
+  CHECK(r.err.find("--yrange: expected A:B") != std::string::npos);
+  CHECK_FALSE(std::filesystem::exists(dir.file("x.svg")));
+  r = test::run_cli({"plot", csv, "-o", dir.file("x.svg"), "--xrange", ":5", "--yrange=-1:"});
+  INFO(r.err);
+  CHECK(r.exit_code == 0);
+  r = test::run_cli({"plot", csv, "-o", dir.file("b.svg"), "--x", "beta", "--y", "delta"});
+  CHECK(r.exit_code == 0);
+  CHECK(test::read_file(dir.file("b.svg")).find("sideslip angle") != std::string::npos);  // the x label
+  r = test::run_cli({"plot", csv, "-o", dir.file("n.svg"), "--x", "nope"});
+  CHECK(r.exit_code == 2);
+  CHECK(r.err.find("no column \"nope\"") != std::string::npos);
+}
+
+TEST_CASE("plot: --y xi draws both rear wheels where they differ, one line where they do not", "[plot]") {
+  test::TempDir dir;
+  const std::string open = dir.file("open.csv"), locked = dir.file("locked.csv");
+  REQUIRE(test::run_cli({"sweep", "--speed", "20", "--differential", "open", "-o", open}).exit_code == 0);
+  REQUIRE(test::run_cli({"sweep", "--speed", "20", "-o", locked}).exit_code == 0);
+  REQUIRE(test::run_cli({"plot", open, "--y", "xi", "-o", dir.file("open.svg")}).exit_code == 0);
+  const std::string svg = test::read_file(dir.file("open.svg"));
+  const std::map<int, std::string> groups = svg_plot_groups(svg);
+  const std::vector<std::string> titles = group_titles(svg);
+  REQUIRE(titles.size() >= 2);
+  CHECK(titles[0] == "inner wheel");  // "u = 20 m/s" is in the title
+  CHECK(titles[1] == "outer wheel");
+  CHECK(stroke_of(groups.at(1)).first == stroke_of(groups.at(2)).first);  // one colour, two dash patterns
+  CHECK(stroke_of(groups.at(1)).second.empty());
+  CHECK_FALSE(stroke_of(groups.at(2)).second.empty());
+  REQUIRE(test::run_cli({"plot", locked, "--y", "xi", "-o", dir.file("locked.svg")}).exit_code == 0);
+  const std::vector<std::string> one = group_titles(test::read_file(dir.file("locked.svg")));
+  CHECK(one.front() == "u = 20 m/s");
+  CHECK(std::count(one.begin(), one.end(), "outer wheel") == 0);
+}
+
+TEST_CASE("plot: titles name the shared car, differential and tyres, without gnuplot markup", "[plot]") {
+  using namespace cornering;
+  const std::string head = "curve,manoeuvre,held,ay,delta_minus_l_rho,Mz2,point,vehicle,differential,tyre\n";
+  const std::string locked = head + "0,speed,20,0,0,0,start,compact-rwd,locked,magic-formula\n";
+  const std::string open = head + "0,speed,20,0,0,0,start,compact-rwd,open,magic-formula\n";
+  const std::string one = gnuplot_script(read_curve_table(locked, "Mz2"), {}, false);
+  CHECK(one.find("set title 'yaw moment of the rear longitudinal forces Mz2 [N m]: compact-rwd, locked differential, "
+                 "magic-formula tyres'") != std::string::npos);
+  CHECK(one.find("M_{z2} [N m]'") != std::string::npos);  // the axis label keeps its enhanced text
+  CurveTable both;
+  append_curve_table(both, read_curve_table(locked, "delta_minus_l_rho"), "first");
+  append_curve_table(both, read_curve_table(open, "delta_minus_l_rho"), "second");
+  const std::string script = gnuplot_script(both, {}, false);
+  CHECK(script.find("set title 'Handling diagram: compact-rwd, magic-formula tyres, u = 20 m/s'") != std::string::npos);
+  CHECK(script.find("title 'locked differential, first'") != std::string::npos);  // what differs, in the entries
+  CHECK(script.find("title 'open differential, second'") != std::string::npos);
+  CurveTable labelled;
+  append_curve_table(labelled, read_curve_table(locked, "delta_minus_l_rho"), "locked");
+  append_curve_table(labelled, read_curve_table(open, "delta_minus_l_rho"), "open");
+  CHECK(gnuplot_script(labelled, {}, false).find("title 'open' noenhanced") != std::string::npos);  // the label says it
+}
+
+TEST_CASE("plot: a metrics CSV draws a metric against a varied key, one marked line per manoeuvre", "[plot]") {
+  test::TempDir dir;
+  const std::string csv = dir.file("m.csv"), svg_file = dir.file("m.svg");
+  REQUIRE(test::run_cli({"metrics", "--speed", "20,30", "--vary", "rear_axle.roll_stiffness=20000:40000:5", "-o", csv})
+              .exit_code == 0);
+  test::CliResult r = test::run_cli({"plot", csv, "--x", "rear_axle.roll_stiffness", "--y", "ay_limit", "-o", svg_file});
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  const std::string svg = test::read_file(svg_file);
+  CHECK(group_titles(svg) == std::vector<std::string>{"u = 20 m/s", "u = 30 m/s"});
+  const std::map<int, std::string> groups = svg_plot_groups(svg);
+  CHECK(count(groups.at(1), "<use ") == 5 + 1);  // a marker per variant, and the key's
+  CHECK(stroke_of(groups.at(1)).first != stroke_of(groups.at(2)).first);
+  CHECK(svg.find("against rear_axle.roll_stiffness") != std::string::npos);
+  // The K metrics in deg/g as the CSV has them.
+  const cornering::CurveTable k =
+      cornering::read_curve_table(test::read_file(csv), "understeer_gradient_0_deg_per_g", "rear_axle.roll_stiffness");
+  CHECK(k.metrics);
+  CHECK(k.y_label == "understeer_gradient_0_deg_per_g [deg/g]");
+  CHECK(k.series[0].points.front().second > 1.0);  // about 2.6 deg/g, not 0.0046
+  // Errors name what is missing.
+  r = test::run_cli({"plot", csv, "--y", "ay_limit", "-o", svg_file});
+  CHECK(r.exit_code == 2);
+  CHECK(r.err.find("--x KEY") != std::string::npos);
+  CHECK(r.err.find("rear_axle.roll_stiffness") != std::string::npos);
+  r = test::run_cli({"plot", csv, "--x", "rear_axle.roll_stiffness", "--y", "nope", "-o", svg_file});
+  CHECK(r.exit_code == 2);
+  CHECK(r.err.find("no column \"nope\"") != std::string::npos);
+}
