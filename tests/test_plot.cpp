@@ -535,7 +535,7 @@ TEST_CASE("plot: unstable parts are their own line, continuous with the stable p
   CHECK(l.find("$u0 using 1:2 with lines lw 1.2 lc 1 dt 3") != std::string::npos);
 }
 
-TEST_CASE("plot: the understeer gradient in deg/g, framed by its finite part; --yrange and --xrange win", "[plot]") {
+TEST_CASE("plot: the understeer gradient in deg/g, framed by its finite part, --yrange and --xrange win", "[plot]") {
   using namespace cornering;
   std::string csv = "curve,ay,understeer_gradient,point\n";
   for (int i = 0; i <= 80; ++i) csv += "0," + std::to_string(0.1 * i) + ",0.004,regular\n";
@@ -564,7 +564,7 @@ TEST_CASE("plot: the understeer gradient in deg/g, framed by its finite part; --
   CHECK(gnuplot_script(table, o, false).find("set yrange [6:*]") != std::string::npos);
 }
 
-TEST_CASE("plot: --x, --xrange and --yrange; a bad range is a usage error naming the option", "[plot]") {
+TEST_CASE("plot: --x, --xrange and --yrange, and a bad range is a usage error naming the option", "[plot]") {
   test::TempDir dir;
   const std::string csv = dir.file("c.csv");
   REQUIRE(test::run_cli({"sweep", "--speed", "20", "-o", csv}).exit_code == 0);
