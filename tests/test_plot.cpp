@@ -24,6 +24,25 @@ std::map<int, std::string> svg_plot_groups(const std::string& svg) {
   return groups;
 }
 
+/// The <title> of each plot group, in order ("" for an item without a key entry).
+std::vector<std::string> group_titles(const std::string& svg) {
+  std::vector<std::string> titles;
+  for (const auto& [n, g] : svg_plot_groups(svg)) {
+    std::smatch m;
+    const bool found = std::regex_search(g, m, std::regex("<title>([^<]*)</title>"));
+    const std::string t = found ? m[1].str() : std::string();
+    titles.push_back(t == "gnuplot_plot_" + std::to_string(n) ? std::string() : t);
+  }
+  return titles;
+}
+
+/// The stroke colour and dash pattern of a plot group's first line.
+std::pair<std::string, std::string> stroke_of(const std::string& group) {
+  std::smatch m;
+  if (!std::regex_search(group, m, std::regex("<path stroke='([^']*)'( stroke-dasharray='([^']*)')?"))) return {};
+  return {m[1].str(), m[3].str()};
+}
+
 std::size_t count(const std::string& text, const std::string& what) {
   std::size_t n = 0;
   for (std::size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + what.size())) ++n;
@@ -85,7 +104,11 @@ TEST_CASE("plot: the SVG has one plot group per curve and one for the folds", "[
   CHECK(svg.find("</svg>") != std::string::npos);
 
   const std::map<int, std::string> groups = svg_plot_groups(svg);
-  REQUIRE(groups.size() == 4);  // u = 10, 20, 30 m/s, then the fold markers
+  // u = 10, 20, 30 m/s, their unstable parts (past the stability loss, no key
+  // entry each), the one key entry for them, the folds, the stability points.
+  CHECK(group_titles(svg) == std::vector<std::string>{"u = 10 m/s", "u = 20 m/s", "u = 30 m/s", "", "", "",
+                                                       "unstable (thin dotted)", "fold", "stability changes"});
+  REQUIRE(groups.size() == 9);
   const char* titles[] = {"u = 10 m/s", "u = 20 m/s", "u = 30 m/s", "fold"};
   std::vector<std::string> colours;
   for (int i = 1; i <= 3; ++i) {
@@ -108,9 +131,17 @@ TEST_CASE("plot: the SVG has one plot group per curve and one for the folds", "[
   CHECK(colours[0] != colours[2]);
   // The fold group: one black marker per curve (each has exactly one fold),
   // plus the one in the key.
-  const std::string& folds = groups.at(4);
+  const std::string& folds = groups.at(8);
   CHECK(folds.find("<title>fold</title>") != std::string::npos);
   CHECK(count(folds, "<use ") == 3 + 1);
+  CHECK(count(groups.at(9), "<use ") == 3 + 1);  // one stability loss per curve
+  // Each unstable part: the curve's colour, dotted; the stable parts solid.
+  for (int i = 1; i <= 3; ++i) {
+    INFO("curve " << i);
+    CHECK(stroke_of(groups.at(i + 3)).first == colours[i - 1]);
+    CHECK_FALSE(stroke_of(groups.at(i + 3)).second.empty());
+    CHECK(stroke_of(groups.at(i)).second.empty());
+  }
 }
 
 TEST_CASE("plot: curves without a fold get no fold group", "[plot]") {
@@ -141,8 +172,12 @@ TEST_CASE("plot: the understeer gradient, empty at the folds, still draws every 
   const test::CliResult r = test::run_cli({"plot", csv, "-o", svg_file, "--y", "understeer_gradient"});
   INFO(r.err);
   REQUIRE(r.exit_code == 0);
-  // The fold rows have no value to draw, so there are no fold markers.
-  CHECK(svg_plot_groups(test::read_file(svg_file)).size() == 3);
+  // The fold rows have no value to draw, so there are no fold markers (but
+  // three curves, their unstable parts, and the stability points).
+  const std::vector<std::string> titles = group_titles(test::read_file(svg_file));
+  CHECK(titles.size() == 8);
+  CHECK(std::count(titles.begin(), titles.end(), "fold") == 0);
+  CHECK(titles.back() == "stability changes");
 }
 
 TEST_CASE("plot: a CSV without the needed columns fails clearly and writes nothing", "[plot]") {
@@ -182,7 +217,7 @@ TEST_CASE("plot: a CSV without the needed columns fails clearly and writes nothi
   // ... while another ordinate of the same file still plots.
   r = test::run_cli({"plot", no_ordinate, "-o", dir.file("beta.svg"), "--y", "beta"});
   CHECK(r.exit_code == 0);
-  CHECK(svg_plot_groups(test::read_file(dir.file("beta.svg"))).size() == 4);
+  CHECK(svg_plot_groups(test::read_file(dir.file("beta.svg"))).size() == 9);  // as the handling diagram
 
   r = test::run_cli({"plot", no_ordinate, "-o", dir.file("x.svg"), "--y", "no_such_column"});
   CHECK(r.exit_code == 2);
@@ -259,7 +294,8 @@ TEST_CASE("sweep --plot writes the CSV and the picture, and refuses a bad pictur
   INFO(r.err);
   REQUIRE(r.exit_code == 0);
   CHECK(test::parse_csv(test::read_file(csv)).rows.size() > 100);
-  CHECK(svg_plot_groups(test::read_file(svg_file)).size() == 3);  // two curves and their folds
+  CHECK(group_titles(test::read_file(svg_file)) ==  // two curves, their unstable parts, folds and stability losses
+        std::vector<std::string>{"u = 10 m/s", "u = 20 m/s", "", "", "unstable (thin dotted)", "fold", "stability changes"});
 
   const std::vector<std::string> before = folder_listing(dir.path());
   r = test::run_cli({"sweep", "--speed", "10,20", "-o", dir.file("other.csv"), "--plot", dir.file("curves.pdf")});
@@ -293,26 +329,23 @@ TEST_CASE("plot: several CSVs in one picture, told apart by --label, clutch swit
   REQUIRE(r.exit_code == 0);
   const std::string svg = test::read_file(svg_file);
   const std::map<int, std::string> groups = svg_plot_groups(svg);
-  // Every file's curve 0 is its own line; then the folds and the switch markers.
-  REQUIRE(groups.size() == 5);
-  // The shared manoeuvre moves into the title; the entries keep what differs.
-  CHECK(svg.find("Handling diagram: u = 20 m/s") != std::string::npos);
-  const char* titles[] = {"open", "limited-slip", "locked", "fold", "clutch sticks or slips"};
+  // Every file's curve 0 is its own line, then their unstable parts; then the
+  // folds, the stability points and the switch markers.
+  CHECK(group_titles(svg) == std::vector<std::string>{"open", "limited-slip", "locked", "", "", "",
+                                                       "unstable (thin dotted)", "fold", "stability changes",
+                                                       "clutch sticks or slips"});
+  REQUIRE(groups.size() == 10);
+  // What the files share (the car, the tyres, the manoeuvre) moves into the
+  // title; the differential differs, and the labels already say it.
+  CHECK(svg.find("Handling diagram: compact-rwd, magic-formula tyres, u = 20 m/s") != std::string::npos);
+  CHECK(svg.find("differential") == std::string::npos);
   std::vector<std::string> colours;
-  for (int i = 1; i <= 5; ++i) {
-    INFO("group " << i);
-    CHECK(groups.at(i).find(std::string("<title>") + titles[i - 1] + "</title>") != std::string::npos);
-    if (i <= 3) {
-      std::smatch m;
-      REQUIRE(std::regex_search(groups.at(i), m, std::regex("<path stroke='([^']*)'")));
-      colours.push_back(m[1].str());
-    }
-  }
+  for (int i = 1; i <= 3; ++i) colours.push_back(stroke_of(groups.at(i)).first);
   CHECK(colours[0] != colours[1]);
   CHECK(colours[1] != colours[2]);
   CHECK(colours[0] != colours[2]);
-  CHECK(count(groups.at(4), "<use ") == 3 + 1);  // one fold per curve, and the key's
-  CHECK(count(groups.at(5), "<use ") == 3 + 1);  // the bundled limited-slip differential switches three times
+  CHECK(count(groups.at(8), "<use ") == 3 + 1);   // one fold per curve, and the key's
+  CHECK(count(groups.at(10), "<use ") == 3 + 1);  // the bundled limited-slip differential switches three times
 
   // One label per file, or none (then the file names); the picture is never an input.
   const test::CliResult wrong = test::run_cli({"plot", open, lsd, "--label", "a", "-o", dir.file("x.svg")});
@@ -325,7 +358,8 @@ TEST_CASE("plot: several CSVs in one picture, told apart by --label, clutch swit
   CHECK(same.exit_code == 2);
   const test::CliResult other = test::run_cli({"plot", open, lsd, "--y", "Mz2", "-o", dir.file("m.svg")});
   CHECK(other.exit_code == 0);
-  CHECK(test::read_file(dir.file("m.svg")).find("Mz2 [N m]: u = 20 m/s") != std::string::npos);
+  CHECK(test::read_file(dir.file("m.svg")).find("Mz2 [N m]: compact-rwd, magic-formula tyres, u = 20 m/s") !=
+        std::string::npos);
 }
 
 TEST_CASE("sweep: every CSV names its vehicle, differential and tyre, so concatenated files stay readable", "[plot]") {
@@ -391,4 +425,239 @@ TEST_CASE("plot: a file's label survives a long legend entry, and a given title 
   titled.title = "Mine";
   const std::string given = gnuplot_script(table, titled, false);
   CHECK(given.find("title 'u = 20 m/s, ") != std::string::npos);  // the entries keep the manoeuvre
+}
+
+namespace {
+
+/// A curves CSV of `n` curves of a study of `key`, two points each.
+std::string study_csv(int n, const std::string& key = "rear_axle.roll_stiffness") {
+  std::string csv = "curve,manoeuvre,held,ay,delta_minus_l_rho,stable,point,vehicle,differential,tyre," + key + "\n";
+  for (int i = 0; i < n; ++i) {
+    const std::string v = std::to_string(15000 + 1000 * i);
+    csv += std::to_string(i) + ",speed,20,0,0,1,start,car,locked,magic-formula," + v + "\n";
+    csv += std::to_string(i) + ",speed,20,1,0.01,1,end,car,locked,magic-formula," + v + "\n";
+  }
+  return csv;
+}
+
+/// The lines of datablock `name` in a gnuplot script.
+std::vector<std::string> datablock(const std::string& script, const std::string& name) {
+  std::vector<std::string> lines;
+  const std::size_t at = script.find("$" + name + " << EOD\n");
+  if (at == std::string::npos) return lines;
+  std::istringstream in(script.substr(script.find('\n', at) + 1));
+  std::string line;
+  while (std::getline(in, line) && line != "EOD") lines.push_back(line);
+  return lines;
+}
+
+}  // namespace
+
+TEST_CASE("plot: more than 8 curves of a study are coloured by the varied value, with a colour bar", "[plot]") {
+  using namespace cornering;
+  // 8 curves: a legend entry each, no palette.
+  const std::string eight = gnuplot_script(read_curve_table(study_csv(8), "delta_minus_l_rho"), {}, false);
+  CHECK(eight.find("palette") == std::string::npos);
+  CHECK(eight.find("title 'rear_axle.roll_stiffness = 22000'") != std::string::npos);
+  // 9 curves: the varied key colours them, the colour bar is labelled with it, no entry per curve.
+  const CurveTable nine = read_curve_table(study_csv(9), "delta_minus_l_rho");
+  CHECK(nine.colour_key == "rear_axle.roll_stiffness");
+  CHECK(nine.series[8].colour_value == 23000);
+  const std::string script = gnuplot_script(nine, {}, false);
+  CHECK(script.find("set cbrange [15000:23000]") != std::string::npos);
+  CHECK(script.find("set cblabel 'rear_axle.roll_stiffness' noenhanced") != std::string::npos);
+  CHECK(script.find("$c8 using 1:2 with lines lw 2 lc palette cb 23000 dt 1 notitle") != std::string::npos);
+  CHECK(script.find("title 'rear_axle.roll_stiffness = ") == std::string::npos);
+  CHECK(script.find("set title 'Handling diagram: car, locked differential, magic-formula tyres, u = 20 m/s'") !=
+        std::string::npos);
+  // A list of speeds is coloured by the speed; curves that share everything by their position.
+  std::string speeds = "curve,manoeuvre,held,ay,delta_minus_l_rho\n", same = speeds;
+  for (int i = 0; i < 10; ++i) {
+    speeds += std::to_string(i) + ",speed," + std::to_string(10 + i) + ",0,0\n";
+    same += std::to_string(i) + ",speed,20,0,0\n";
+  }
+  const CurveTable by_speed = read_curve_table(speeds, "delta_minus_l_rho");
+  CHECK(by_speed.colour_key == "u [m/s]");
+  CHECK(by_speed.series[9].colour_value == 19);
+  CHECK(read_curve_table(same, "delta_minus_l_rho").colour_key == "curve");
+  // Several files keep a legend: the colour alone would not tell them apart.
+  CurveTable two;
+  append_curve_table(two, read_curve_table(study_csv(9), "delta_minus_l_rho"), "a");
+  append_curve_table(two, read_curve_table(study_csv(9), "delta_minus_l_rho"), "b");
+  CHECK(gnuplot_script(two, {}, false).find("palette") == std::string::npos);
+
+  // The real thing: 12 curves of a sweep, 12 colours, one colour bar.
+  test::TempDir dir;
+  const std::string csv = dir.file("study.csv"), svg_file = dir.file("study.svg");
+  REQUIRE(test::run_cli({"sweep", "--speed", "20", "--vary", "rear_axle.roll_stiffness=15000:45000:12", "-o", csv})
+              .exit_code == 0);
+  const test::CliResult r = test::run_cli({"plot", csv, "-o", svg_file});
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  const std::string svg = test::read_file(svg_file);
+  const std::map<int, std::string> groups = svg_plot_groups(svg);
+  std::vector<std::string> colours;
+  for (int i = 1; i <= 12; ++i) colours.push_back(stroke_of(groups.at(i)).first);
+  std::sort(colours.begin(), colours.end());
+  CHECK(std::unique(colours.begin(), colours.end()) == colours.end());  // 12 different colours
+  const std::vector<std::string> titles = group_titles(svg);
+  CHECK(std::count(titles.begin(), titles.end(), "") == 24);  // 12 curves and their unstable parts, no entries
+  CHECK(svg.find(">rear_axle.roll_stiffness<") != std::string::npos);  // the colour bar's label
+}
+
+TEST_CASE("plot: unstable parts are their own line, continuous with the stable part at the stability point", "[plot]") {
+  using namespace cornering;
+  const std::string csv =
+      "curve,manoeuvre,held,ay,delta_minus_l_rho,stable,understeer_gradient,point\n"
+      "0,speed,20,0,0,1,0.001,start\n0,speed,20,4,0.02,1,0.002,regular\n0,speed,20,8,0.05,0,-0.001,stability\n"
+      "0,speed,20,9,0.03,0,,fold\n0,speed,20,8.5,-0.1,0,0.5,end\n";
+  const CurveTable table = read_curve_table(csv, "delta_minus_l_rho");
+  const std::string script = gnuplot_script(table, {}, false);
+  const std::vector<std::string> stable = datablock(script, "c0"), unstable = datablock(script, "u0");
+  REQUIRE(stable.size() == 3);
+  REQUIRE(unstable.size() == 3);
+  CHECK(stable.back().rfind("8 ", 0) == 0);    // the stability point ends the stable part ...
+  CHECK(unstable.front().rfind("8 ", 0) == 0); // ... and starts the unstable one
+  CHECK(datablock(script, "stability").size() == 1);
+  CHECK(datablock(script, "folds").size() == 1);
+  CHECK(script.find("$u0 using 1:2 with lines lw 1.2 lc 1 dt 3 notitle") != std::string::npos);
+  CHECK(script.find("$c0 using 1:2 with lines lw 2 lc 1 dt 1 title") != std::string::npos);
+  CHECK(script.find("with points pt 8") != std::string::npos);  // stability: open triangles, folds: dots (pt 7)
+  CHECK(script.find("$folds using 1:2 with points pt 7") != std::string::npos);
+  // Two unstable runs of one curve are one datablock with a gap between them.
+  const std::string twice = "curve,ay,delta_minus_l_rho,stable\n0,0,0,0\n0,1,0,0\n0,2,0,1\n0,3,0,0\n0,4,0,0\n";
+  const std::vector<std::string> runs = datablock(gnuplot_script(read_curve_table(twice, "delta_minus_l_rho"), {}, false), "u0");
+  CHECK(std::count(runs.begin(), runs.end(), "nan nan") == 1);
+  // Linear tyres stay dashed (dt 2), their unstable parts dotted (dt 3).
+  const std::string linear = "curve,ay,delta_minus_l_rho,stable,tyre\n0,0,0,1,linear\n0,1,0,1,linear\n0,2,0,0,linear\n";
+  const std::string l = gnuplot_script(read_curve_table(linear, "delta_minus_l_rho"), {}, false);
+  CHECK(l.find("$c0 using 1:2 with lines lw 2 lc 1 dt 2") != std::string::npos);
+  CHECK(l.find("$u0 using 1:2 with lines lw 1.2 lc 1 dt 3") != std::string::npos);
+}
+
+TEST_CASE("plot: the understeer gradient in deg/g, framed by its finite part, --yrange and --xrange win", "[plot]") {
+  using namespace cornering;
+  std::string csv = "curve,ay,understeer_gradient,point\n";
+  for (int i = 0; i <= 80; ++i) csv += "0," + std::to_string(0.1 * i) + ",0.004,regular\n";
+  for (double ay : {8.7, 8.8, 8.9, 8.95, 8.99}) csv += "0," + std::to_string(ay) + "," + std::to_string(0.004 / (9.0 - ay)) + ",regular\n";
+  csv += "0,9,,fold\n";
+  const CurveTable table = read_curve_table(csv, "understeer_gradient");
+  const double deg_per_g = 0.004 * 9.81 * 180 / 3.14159265358979;  // 2.25 deg/g
+  CHECK(table.series[0].points.front().second == Approx(deg_per_g));
+  CHECK(table.y_label.find("[deg/g]") != std::string::npos);
+  CHECK(table.y_label.find("g = 9.81") != std::string::npos);
+  const std::string script = gnuplot_script(table, {}, false);
+  std::smatch m;
+  REQUIRE(std::regex_search(script, m, std::regex("set yrange \\[([^:]*):([^\\]]*)\\]")));
+  CHECK(std::stod(m[2].str()) < 10 * deg_per_g);  // not the 1000 deg/g next to the fold
+  CHECK(std::stod(m[2].str()) > deg_per_g);
+  CHECK(script.find("set title 'Understeer gradient K [deg/g]'") != std::string::npos);
+  CHECK(script.find("deg/(m/s") == std::string::npos);
+  PlotOptions o;
+  o.y_max = 5;
+  o.x_min = 2;
+  const std::string framed = gnuplot_script(table, o, false);
+  CHECK(std::regex_search(framed, std::regex("set yrange \\[[-0-9.e]+:5\\]")));
+  CHECK(std::regex_search(framed, std::regex("set xrange \\[2:9\\.4[0-9]*\\]")));  // 1.05 times the last ay
+  o.y_min = 6;  // above the automatic upper bound: that one gives way
+  o.y_max.reset();
+  CHECK(gnuplot_script(table, o, false).find("set yrange [6:*]") != std::string::npos);
+}
+
+TEST_CASE("plot: --x, --xrange and --yrange, and a bad range is a usage error naming the option", "[plot]") {
+  test::TempDir dir;
+  const std::string csv = dir.file("c.csv");
+  REQUIRE(test::run_cli({"sweep", "--speed", "20", "-o", csv}).exit_code == 0);
+  for (const char* bad : {"5:1", "1", "a:2", "1:2:3", "3:3"}) {
+    const test::CliResult r = test::run_cli({"plot", csv, "-o", dir.file("x.svg"), "--xrange", bad});
+    INFO(bad << ": " << r.err);
+    CHECK(r.exit_code == 2);
+    CHECK(r.err.find("--xrange: expected A:B with numbers A < B") != std::string::npos);
+  }
+  test::CliResult r = test::run_cli({"plot", csv, "-o", dir.file("x.svg"), "--yrange", "2:x"});
+  CHECK(r.exit_code == 2);
+  CHECK(r.err.find("--yrange: expected A:B") != std::string::npos);
+  CHECK_FALSE(std::filesystem::exists(dir.file("x.svg")));
+  r = test::run_cli({"plot", csv, "-o", dir.file("x.svg"), "--xrange", ":5", "--yrange=-1:"});
+  INFO(r.err);
+  CHECK(r.exit_code == 0);
+  r = test::run_cli({"plot", csv, "-o", dir.file("b.svg"), "--x", "beta", "--y", "delta"});
+  CHECK(r.exit_code == 0);
+  CHECK(test::read_file(dir.file("b.svg")).find("sideslip angle") != std::string::npos);  // the x label
+  r = test::run_cli({"plot", csv, "-o", dir.file("n.svg"), "--x", "nope"});
+  CHECK(r.exit_code == 2);
+  CHECK(r.err.find("no column \"nope\"") != std::string::npos);
+}
+
+TEST_CASE("plot: --y xi draws both rear wheels where they differ, one line where they do not", "[plot]") {
+  test::TempDir dir;
+  const std::string open = dir.file("open.csv"), locked = dir.file("locked.csv");
+  REQUIRE(test::run_cli({"sweep", "--speed", "20", "--differential", "open", "-o", open}).exit_code == 0);
+  REQUIRE(test::run_cli({"sweep", "--speed", "20", "-o", locked}).exit_code == 0);
+  REQUIRE(test::run_cli({"plot", open, "--y", "xi", "-o", dir.file("open.svg")}).exit_code == 0);
+  const std::string svg = test::read_file(dir.file("open.svg"));
+  const std::map<int, std::string> groups = svg_plot_groups(svg);
+  const std::vector<std::string> titles = group_titles(svg);
+  REQUIRE(titles.size() >= 2);
+  CHECK(titles[0] == "inner wheel");  // "u = 20 m/s" is in the title
+  CHECK(titles[1] == "outer wheel");
+  CHECK(stroke_of(groups.at(1)).first == stroke_of(groups.at(2)).first);  // one colour, two dash patterns
+  CHECK(stroke_of(groups.at(1)).second.empty());
+  CHECK_FALSE(stroke_of(groups.at(2)).second.empty());
+  REQUIRE(test::run_cli({"plot", locked, "--y", "xi", "-o", dir.file("locked.svg")}).exit_code == 0);
+  const std::vector<std::string> one = group_titles(test::read_file(dir.file("locked.svg")));
+  CHECK(one.front() == "u = 20 m/s");
+  CHECK(std::count(one.begin(), one.end(), "outer wheel") == 0);
+}
+
+TEST_CASE("plot: titles name the shared car, differential and tyres, without gnuplot markup", "[plot]") {
+  using namespace cornering;
+  const std::string head = "curve,manoeuvre,held,ay,delta_minus_l_rho,Mz2,point,vehicle,differential,tyre\n";
+  const std::string locked = head + "0,speed,20,0,0,0,start,compact-rwd,locked,magic-formula\n";
+  const std::string open = head + "0,speed,20,0,0,0,start,compact-rwd,open,magic-formula\n";
+  const std::string one = gnuplot_script(read_curve_table(locked, "Mz2"), {}, false);
+  CHECK(one.find("set title 'yaw moment of the rear longitudinal forces Mz2 [N m]: compact-rwd, locked differential, "
+                 "magic-formula tyres'") != std::string::npos);
+  CHECK(one.find("M_{z2} [N m]'") != std::string::npos);  // the axis label keeps its enhanced text
+  CurveTable both;
+  append_curve_table(both, read_curve_table(locked, "delta_minus_l_rho"), "first");
+  append_curve_table(both, read_curve_table(open, "delta_minus_l_rho"), "second");
+  const std::string script = gnuplot_script(both, {}, false);
+  CHECK(script.find("set title 'Handling diagram: compact-rwd, magic-formula tyres, u = 20 m/s'") != std::string::npos);
+  CHECK(script.find("title 'locked differential, first'") != std::string::npos);  // what differs, in the entries
+  CHECK(script.find("title 'open differential, second'") != std::string::npos);
+  CurveTable labelled;
+  append_curve_table(labelled, read_curve_table(locked, "delta_minus_l_rho"), "locked");
+  append_curve_table(labelled, read_curve_table(open, "delta_minus_l_rho"), "open");
+  CHECK(gnuplot_script(labelled, {}, false).find("title 'open' noenhanced") != std::string::npos);  // the label says it
+}
+
+TEST_CASE("plot: a metrics CSV draws a metric against a varied key, one marked line per manoeuvre", "[plot]") {
+  test::TempDir dir;
+  const std::string csv = dir.file("m.csv"), svg_file = dir.file("m.svg");
+  REQUIRE(test::run_cli({"metrics", "--speed", "20,30", "--vary", "rear_axle.roll_stiffness=20000:40000:5", "-o", csv})
+              .exit_code == 0);
+  test::CliResult r = test::run_cli({"plot", csv, "--x", "rear_axle.roll_stiffness", "--y", "ay_limit", "-o", svg_file});
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  const std::string svg = test::read_file(svg_file);
+  CHECK(group_titles(svg) == std::vector<std::string>{"u = 20 m/s", "u = 30 m/s"});
+  const std::map<int, std::string> groups = svg_plot_groups(svg);
+  CHECK(count(groups.at(1), "<use ") == 5 + 1);  // a marker per variant, and the key's
+  CHECK(stroke_of(groups.at(1)).first != stroke_of(groups.at(2)).first);
+  CHECK(svg.find("against rear_axle.roll_stiffness") != std::string::npos);
+  // The K metrics in deg/g as the CSV has them.
+  const cornering::CurveTable k =
+      cornering::read_curve_table(test::read_file(csv), "understeer_gradient_0_deg_per_g", "rear_axle.roll_stiffness");
+  CHECK(k.metrics);
+  CHECK(k.y_label == "understeer_gradient_0_deg_per_g [deg/g]");
+  CHECK(k.series[0].points.front().second > 1.0);  // about 2.6 deg/g, not 0.0046
+  // Errors name what is missing.
+  r = test::run_cli({"plot", csv, "--y", "ay_limit", "-o", svg_file});
+  CHECK(r.exit_code == 2);
+  CHECK(r.err.find("--x KEY") != std::string::npos);
+  CHECK(r.err.find("rear_axle.roll_stiffness") != std::string::npos);
+  r = test::run_cli({"plot", csv, "--x", "rear_axle.roll_stiffness", "--y", "nope", "-o", svg_file});
+  CHECK(r.exit_code == 2);
+  CHECK(r.err.find("no column \"nope\"") != std::string::npos);
 }
