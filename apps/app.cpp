@@ -2,7 +2,7 @@
 
 namespace cornering::cli {
 
-const char* command_list() { return "solve, sweep, metrics, simulate, paper, plot, coeffs, tyre, vehicle"; }
+const char* command_list() { return "solve, sweep, metrics, simulate, paper, plot, coeffs, tyre, vehicle, merge"; }
 
 std::map<std::string, Command> build_app(CLI::App& app) {
   app.description("cornering " + std::string(cornering::version()) +
@@ -21,6 +21,7 @@ std::map<std::string, Command> build_app(CLI::App& app) {
   commands["tyre"] = add_tyre(app);
   commands["metrics"] = add_metrics(app);
   commands["vehicle"] = add_vehicle(app);
+  commands["merge"] = add_merge(app);
   return commands;
 }
 

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <atomic>
+#include <charconv>
+#include <cstdint>
 #include <cerrno>
 #include <cmath>
 #include <csignal>
@@ -292,6 +294,10 @@ void add_study_options(CLI::App& app, StudyArgs& args) {
       ->check(CLI::Range(0, 1024))
       ->default_str("0")
       ->type_name("N");
+  app.add_option("--shard", args.shard,
+                 "Run only the K-th of N balanced slices of the study's curves (solve: variants), K = 0..N-1, "
+                 "numbered as in the whole study, for `cornering merge` (CSV only)")
+      ->type_name("K/N");
   app.add_flag("--quiet", args.quiet,
                "No progress line and no line per curve on a terminal; warnings and the summary line stay");
 }
@@ -393,6 +399,75 @@ std::string clock_time(double seconds) {
 }
 
 }  // namespace
+
+namespace {
+std::string invocation_fingerprint = "0";
+}
+
+void set_invocation(int argc, const char* const* argv) {
+  // The options that do not change what a shard holds are left out, with their values.
+  const std::vector<std::string> skip = {"--shard", "-o", "--output", "--jobs", "--quiet", "--metrics", "--plot"};
+  std::uint64_t h = 1469598103934665603ull;  // FNV-1a, 64 bits
+  auto mix = [&](std::string_view word) {
+    for (unsigned char c : word) {
+      h ^= c;
+      h *= 1099511628211ull;
+    }
+    h ^= 0xff;
+    h *= 1099511628211ull;
+  };
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    const std::string name = a.substr(0, a.find('='));
+    if (std::find(skip.begin(), skip.end(), name) != skip.end()) {
+      if (a.find('=') == std::string::npos && name != "--quiet") ++i;  // its value
+      continue;
+    }
+    if (a.size() > 2 && a[0] == '-' && a[1] == 'o') continue;  // -oFILE
+    mix(a);
+  }
+  char buffer[24];
+  std::snprintf(buffer, sizeof buffer, "%016llx", static_cast<unsigned long long>(h));
+  invocation_fingerprint = buffer;
+}
+
+ShardRange shard_range(const std::string& spec, std::size_t total) {
+  ShardRange r;
+  r.total = total;
+  r.end = total;
+  if (spec.empty()) return r;
+  const std::string expected = "--shard " + spec + ": expected K/N with whole numbers 0 <= K < N <= 1000000";
+  const std::size_t slash = spec.find('/');
+  if (slash == std::string::npos) throw Failure(kUsageError, expected);
+  auto whole = [&](const std::string& text, std::size_t& x) {
+    const auto res = std::from_chars(text.data(), text.data() + text.size(), x);
+    return !text.empty() && res.ec == std::errc() && res.ptr == text.data() + text.size();
+  };
+  if (!whole(spec.substr(0, slash), r.index) || !whole(spec.substr(slash + 1), r.count) || r.count == 0 ||
+      r.count > 1000000 || r.index >= r.count) {
+    throw Failure(kUsageError, expected);
+  }
+  r.sharded = true;
+  // floor(k total / N) without overflow: total = q N + rest, k rest < N^2 <= 1e12.
+  const std::size_t q = total / r.count, rest = total % r.count;
+  auto cut = [&](std::size_t k) { return k * q + k * rest / r.count; };
+  r.begin = cut(r.index);
+  r.end = cut(r.index + 1);
+  return r;
+}
+
+std::string shard_first_line(const ShardRange& shard, const char* unit) {
+  if (!shard.sharded) return {};
+  return "#cornering-shard " + std::to_string(shard.index) + "/" + std::to_string(shard.count) + " " + unit + " [" +
+         std::to_string(shard.begin) + "," + std::to_string(shard.end) + ") of " + std::to_string(shard.total) +
+         " study " + invocation_fingerprint + "\n";
+}
+
+std::string shard_last_line(const ShardRange& shard, bool interrupted, bool incomplete) {
+  if (!shard.sharded) return {};
+  return "#cornering-shard-end " + std::to_string(shard.index) + "/" + std::to_string(shard.count) + " " +
+         (interrupted ? "interrupted" : incomplete ? "incomplete" : "complete") + "\n";
+}
 
 std::string format_duration(double seconds) {
   char buffer[48];

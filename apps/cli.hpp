@@ -105,7 +105,29 @@ struct StudyArgs {
   std::vector<std::string> vary;
   int jobs = 0;
   bool quiet = false;  ///< --quiet: no progress line, no line per curve
+  std::string shard;   ///< --shard K/N, as typed; empty: the whole study
 };
+
+/// The slice of a study's items (curves, or variants for solve) a run does.
+struct ShardRange {
+  bool sharded = false;
+  std::size_t index = 0, count = 1;  ///< K and N of --shard K/N
+  std::size_t begin = 0, end = 0;    ///< items [begin, end) of `total`
+  std::size_t total = 0;
+};
+/// The K-th of N contiguous slices of `total` items, balanced (sizes differ by
+/// at most one): [floor(K total / N), floor((K + 1) total / N)). The whole
+/// range for an empty spec. Throws Failure (kUsageError) for a bad spec.
+ShardRange shard_range(const std::string& spec, std::size_t total);
+/// The first line of a shard's CSV, which `cornering merge` reads:
+/// "#cornering-shard K/N UNIT [BEGIN,END) of TOTAL study HASH"; empty unsharded.
+/// HASH is a fingerprint of the command line without its outputs, --shard,
+/// --jobs and --quiet, so that shards of different studies are not joined.
+std::string shard_first_line(const ShardRange& shard, const char* unit);
+/// Its last line: "#cornering-shard-end K/N complete|incomplete|interrupted".
+std::string shard_last_line(const ShardRange& shard, bool interrupted, bool incomplete);
+/// Keeps the command line for the fingerprint (main calls it once).
+void set_invocation(int argc, const char* const* argv);
 void add_study_options(CLI::App& app, StudyArgs& args);
 
 /// The variants of a study, enumerated on demand; every one is validated up

@@ -19,6 +19,7 @@ Command add_simulate(CLI::App& app);
 Command add_tyre(CLI::App& app);
 Command add_metrics(CLI::App& app);
 Command add_vehicle(CLI::App& app);
+Command add_merge(CLI::App& app);
 
 /// A metrics table to write (cornering metrics, sweep --metrics FILE).
 struct MetricsRequest {

@@ -25,6 +25,7 @@ int main(int argc, char** argv) {
   // Before anything opens a file: a closed 0, 1 or 2 gets /dev/null, so no
   // output file can take the place of a standard stream.
   cornering::ensure_standard_streams();
+  set_invocation(argc, argv);
   CLI::App app;
   const std::map<std::string, Command> commands = build_app(app);
 

@@ -50,14 +50,21 @@ int run_solve(const SolveArgs& args) {
   // One result list per variant, computed in parallel, written in order; a
   // ring of them, as parallel_for keeps only so many variants in flight.
   const std::size_t n = study.size();
+  // --shard K/N: the K-th of N balanced slices of the variants.
+  const ShardRange shard = shard_range(args.study.shard, n);
+  const bool json_format = args.format == "json";
+  if (shard.sharded && json_format) {
+    throw Failure(kUsageError, "--shard writes CSV slices for `cornering merge`: drop --format json");
+  }
   struct VariantResult {
     std::vector<SolveResult> answers;
     std::vector<double> values;  // the varied keys' values
   };
   std::vector<VariantResult> results(in_flight_limit(args.study.jobs));
   std::atomic<std::size_t> skipped{0};
-  auto work = [&](std::size_t i, int) {
-    VariantResult& result = results[i % results.size()];
+  auto work = [&](std::size_t j, int) {
+    const std::size_t i = shard.begin + j;
+    VariantResult& result = results[j % results.size()];
     result.answers.clear();
     if (interrupt_flag().load()) {  // SIGINT/SIGTERM: keep what is solved, start nothing new
       ++skipped;
@@ -81,7 +88,6 @@ int run_solve(const SolveArgs& args) {
   // A CSV is opened at its first solved row: when none solves there is no
   // file and nothing on standard output. A JSON document is always written
   // (its failures say why), so it is opened at once.
-  const bool json_format = args.format == "json";
   CsvWriter csv(study.keys);
   JsonWriter json(2);
   std::vector<FailedRequest> failed;  // kept for the JSON document's "failures"
@@ -89,15 +95,20 @@ int run_solve(const SolveArgs& args) {
   if (json_format) {
     json.begin_object().key("rows").begin_array();
     out.emplace(args.output);
+  } else if (shard.sharded) {  // a shard's file always exists: merge reads its first and last lines
+    out.emplace(args.output);
+    out->write(shard_first_line(shard, "variants"));
+    csv.solve_header();
   } else {
     csv.solve_header();
   }
   int failures = 0;
   int solved = 0;
-  Progress progress(n, "solve", "variants", args.study.quiet);
-  auto done = [&](std::size_t i) {
+  const std::size_t run_variants = shard.end - shard.begin;
+  Progress progress(run_variants, "solve", "variants", args.study.quiet);
+  auto done = [&](std::size_t j) {
     progress.count();
-    VariantResult& result = results[i % results.size()];
+    VariantResult& result = results[j % results.size()];
     if (result.answers.empty()) return;  // not started: interrupted
     std::vector<std::string> extra;
     std::vector<std::pair<std::string, double>> extra_values;
@@ -129,12 +140,13 @@ int run_solve(const SolveArgs& args) {
     result.answers.clear();  // the slot keeps its capacity for the variant that takes it next
     if (json_format) {
       out->write(json.take());
-    } else if (solved > 0) {
+    } else if (solved > 0 || shard.sharded) {
       if (!out) out.emplace(args.output);
-      out->write(csv.take());
+      out->write(csv.text());
+      csv.clear();
     }
   };
-  parallel_for(n, args.study.jobs, work, done);
+  parallel_for(run_variants, args.study.jobs, work, done);
   progress.finish();
   if (json_format) {
     // The document is completed even with no row: its failures say why.
@@ -151,10 +163,13 @@ int run_solve(const SolveArgs& args) {
     json.end_array().end_object();
     out->write(json.take());
   }
+  if (shard.sharded) out->write(shard_last_line(shard, interrupt_flag().load(), failures > 0));
   if (out) out->commit();  // rows that solved are kept, also when others failed
   if (n > 1) {  // a study: one line that says how it went
-    const std::size_t started = n - skipped.load();
-    std::string summary = "cornering solve: " + std::to_string(solved) + " of " +
+    const std::size_t started = run_variants - skipped.load();
+    std::string summary = "cornering solve: ";
+    if (shard.sharded) summary += "shard " + args.study.shard + ": ";
+    summary += std::to_string(solved) + " of " +
                           std::to_string(started * mans.size() * args.ay.size()) + " steady states solved";
     summary += " (" + std::to_string(started) + " variants)";
     if (failures > 0) summary += "; " + std::to_string(failures) + " failed";
@@ -163,7 +178,7 @@ int run_solve(const SolveArgs& args) {
   }
   if (interrupt_flag().load()) {
     std::cerr << "cornering solve: interrupted; every steady state solved so far was written";
-    if (skipped > 0) std::cerr << " (" << skipped.load() << " of " << n << " variants not started)";
+    if (skipped > 0) std::cerr << " (" << skipped.load() << " of " << run_variants << " variants not started)";
     std::cerr << "\n";
     return kInterrupted;
   }

@@ -82,30 +82,38 @@ int run_sweep_curves(const ModelArgs& model_args, const std::vector<Manoeuvre>& 
   const Study study = make_study(model_args, study_args);
 
   const std::size_t n = study.size();
-  // Each variant is traced and formatted by a worker; the calling thread only
-  // appends the finished text in variant order, so the output is the same for
-  // any --jobs and the serial part stays small.
-  struct VariantResult {
+  // The work is one curve per item (variant i, manoeuvre m: curve id
+  // i * mans.size() + m), traced and formatted by a worker; the calling
+  // thread only appends the finished text in curve order, so the output is
+  // the same for any --jobs and no buffer grows with the run: a curve's rows
+  // are bounded by its point budget, and each buffer goes back to the workers.
+  // With --shard K/N the items are the K-th of N contiguous balanced slices.
+  const std::size_t total_curves = n * mans.size();
+  const ShardRange shard = shard_range(study_args.shard, total_curves);
+  if (shard.sharded && (json || (metrics && metrics->json) || !plot.empty())) {
+    throw Failure(kUsageError, std::string("--shard writes CSV slices for `cornering merge`: ") +
+                                   (plot.empty() ? "drop --format json" : "drop --plot (draw the merged CSV)"));
+  }
+  struct CurveResult {
     std::string rows;
-    std::string json;  // the variant's curve objects, joined by ",\n"
+    std::string json;  // the curve's object
     std::string metrics;
-    std::vector<std::string> summaries;
+    std::string summary;
     std::size_t points = 0;
-    std::size_t incomplete_curves = 0;
     bool incomplete = false;
     bool skipped = false;  // not started: interrupted before its turn
   };
-  // A ring of results: parallel_for keeps at most this many variants in flight.
-  std::vector<VariantResult> results(in_flight_limit(study_args.jobs));
+  // A ring of results: parallel_for keeps at most this many curves in flight.
+  std::vector<CurveResult> results(in_flight_limit(study_args.jobs));
   // One line per curve only for a short run; a study or a long list of
   // manoeuvres shows the progress line and reports its incomplete curves.
-  const std::size_t total_curves = n * mans.size();
+  const std::size_t run_curves = shard.end - shard.begin;
   const char* command = curves || !plot.empty() ? "sweep" : "metrics";
-  const bool line_per_curve = total_curves <= kMaxCurveLines && !study_args.quiet;
-  Progress progress(total_curves, command, "curves", study_args.quiet);
+  const bool line_per_curve = total_curves <= kMaxCurveLines && !study_args.quiet && !shard.sharded;
+  Progress progress(run_curves, command, "curves", study_args.quiet);
   std::size_t points = 0;
   std::size_t incomplete_curves = 0;
-  // Rows stream into the output as variants finish (a temporary file, renamed
+  // Rows stream into the output as curves finish (a temporary file, renamed
   // when complete), so a study of any size needs no copy of its whole CSV.
   CsvWriter csv(study.keys);
   csv.curve_header();
@@ -115,13 +123,13 @@ int run_sweep_curves(const ModelArgs& model_args, const std::vector<Manoeuvre>& 
     // --format json: {"curves": [{"curve", "manoeuvre", "held", "vehicle",
     // "differential", "tyre", the varied keys, "stop", "stop_message",
     // "complete", "points": [{the CSV's columns}...]}...]}
-    out->write(json ? "{\n  \"curves\": [\n" : csv.text());
+    out->write(json ? "{\n  \"curves\": [\n" : shard_first_line(shard, "curves") + csv.text());
   }
   bool first_curve = true;
   std::unique_ptr<Output> metrics_out;
   if (metrics) {
     metrics_out = std::make_unique<Output>(metrics->output);
-    metrics_out->write(metrics->json ? "[\n" : metrics_csv_header(*metrics, study.keys));
+    metrics_out->write(metrics->json ? "[\n" : shard_first_line(shard, "curves") + metrics_csv_header(*metrics, study.keys));
   }
   bool first_metrics_row = true;
   std::string text = plot.empty() ? std::string() : csv.text();  // only what the picture needs
@@ -129,38 +137,60 @@ int run_sweep_curves(const ModelArgs& model_args, const std::vector<Manoeuvre>& 
   bool any_rows = false;
   std::size_t skipped = 0;
   std::vector<std::string> failed_variants;
+  std::size_t last_failed = static_cast<std::size_t>(-1);
 
-  // A variant's text goes from its worker to the calling thread, and the
+  // What a worker keeps from one curve to the next of the same variant: the
+  // model's tracer (one KINSOL memory) and the variant's fields.
+  struct Worker {
+    std::size_t variant = static_cast<std::size_t>(-1);
+    std::unique_ptr<CurveTracer> tracer;
+    std::vector<double> values;
+    std::vector<std::string> extra;
+    std::string description;
+    ModelLabels labels;
+    double gravity = 9.81;
+    Curve curve;
+  };
+  std::vector<Worker> workers(static_cast<std::size_t>(study_args.jobs > 0 ? study_args.jobs : default_jobs()));
+  // A curve's text goes from its worker to the calling thread, and the
   // buffer back to the next worker: no buffer grows from empty (copying
-  // itself and faulting in fresh pages) for each variant.
+  // itself and faulting in fresh pages) for each curve.
   std::mutex spare_mutex;
   std::vector<std::string> spare;
-  auto work = [&](std::size_t i, int) {
-    VariantResult& result = results[i % results.size()];
-    result = VariantResult{};
+  auto work = [&](std::size_t j, int worker_index) {
+    CurveResult& result = results[j % results.size()];
+    result = CurveResult{};
     if (interrupt_flag().load()) {
       result.incomplete = true;
       result.skipped = true;
       return;
     }
-    std::vector<double> values;
-    const Model model(study.vehicle(i, values), options);
-    const double gravity = model.vehicle().gravity;
-    std::string variant;
-    std::vector<std::string> extra;
-    for (std::size_t k = 0; k < study.keys.size(); ++k) {
-      extra.push_back(format_double(values[k]));
-      variant += ", " + study.keys[k] + " = " + extra.back();
+    const std::size_t id = shard.begin + j;
+    const std::size_t i = id / mans.size();
+    const std::size_t m = id % mans.size();
+    Worker& w = workers[static_cast<std::size_t>(worker_index)];
+    if (w.variant != i || !w.tracer) {
+      w.variant = static_cast<std::size_t>(-1);
+      const Model model(study.vehicle(i, w.values), options);
+      w.gravity = model.vehicle().gravity;
+      w.extra.clear();
+      w.description.clear();
+      for (std::size_t k = 0; k < study.keys.size(); ++k) {
+        w.extra.push_back(format_double(w.values[k]));
+        w.description += ", " + study.keys[k] + " = " + w.extra.back();
+      }
+      ContinuationOptions o;
+      o.cancel = &interrupt_flag();
+      o.ay_end = ay_max;
+      if (!ay_max && model.tyre() != TyreModel::magic_formula) {
+        o.ay_end = friction_limit_ay(model);  // linear tyres never fold
+      }
+      w.labels = model_labels(model);
+      w.tracer = std::make_unique<CurveTracer>(model, o);
+      w.variant = i;
     }
-    ContinuationOptions o;
-    o.cancel = &interrupt_flag();
-    o.ay_end = ay_max;
-    if (!ay_max && model.tyre() != TyreModel::magic_formula) {
-      o.ay_end = friction_limit_ay(model);  // linear tyres never fold
-    }
-    CurveTracer tracer(model, o);
     CsvWriter rows(study.keys);
-    rows.label_curves(model);
+    rows.label_curves(w.tracer->model());
     {
       std::lock_guard<std::mutex> lock(spare_mutex);
       if (!spare.empty()) {
@@ -168,63 +198,59 @@ int run_sweep_curves(const ModelArgs& model_args, const std::vector<Manoeuvre>& 
         spare.pop_back();
       }
     }
-    Curve c;
-    const ModelLabels labels = json ? model_labels(model) : ModelLabels{};
-    for (std::size_t m = 0; m < mans.size(); ++m) {
-      const int id = static_cast<int>(i * mans.size() + m);
-      tracer.trace(mans[m], c);
-      if (json && curves) {
-        JsonWriter j(3);
-        j.begin_object();
-        j.key("curve").number(id);
-        j.key("manoeuvre").string(to_string(c.manoeuvre.kind));
-        j.key("held").number(c.manoeuvre.held);
-        j.key("vehicle").string(labels.vehicle);
-        j.key("differential").string(labels.differential);
-        j.key("tyre").string(labels.tyre);
-        for (std::size_t k = 0; k < study.keys.size(); ++k) j.key(study.keys[k]).number(values[k]);
-        j.key("stop").string(to_string(c.stop));
-        j.key("stop_message").string(c.stop_message);
-        j.key("complete").boolean(c.complete());
-        j.key("points").begin_array();
-        for (const CurvePoint& p : c.points) {
-          if (!write_curve_point(j, p)) {
-            result.summaries.push_back("cornering sweep: curve " + std::to_string(id) +
-                                       ": a value is not finite at ay = " + format_double(p.state.ay) +
-                                       " m/s^2; the point is not written");
-            result.incomplete = true;
-          }
-        }
-        j.end_array().end_object();
-        if (!result.json.empty()) result.json += ",\n";
-        append_indented(result.json, j.take(), 2);
-      }
-      if (metrics) {
-        const CurveMetrics cm = curve_metrics(tracer, c, metrics->at_ay);
-        result.metrics += metrics_row(id, cm, *metrics, study.keys, values, gravity);
-        if (interrupt_flag().load()) result.incomplete = true;
-      }
+    Curve& c = w.curve;
+    const int curve_id = static_cast<int>(id);
+    w.tracer->trace(mans[m], c);
+    if (json && curves) {
+      JsonWriter jw(3);
+      jw.begin_object();
+      jw.key("curve").number(curve_id);
+      jw.key("manoeuvre").string(to_string(c.manoeuvre.kind));
+      jw.key("held").number(c.manoeuvre.held);
+      jw.key("vehicle").string(w.labels.vehicle);
+      jw.key("differential").string(w.labels.differential);
+      jw.key("tyre").string(w.labels.tyre);
+      for (std::size_t k = 0; k < study.keys.size(); ++k) jw.key(study.keys[k]).number(w.values[k]);
+      jw.key("stop").string(to_string(c.stop));
+      jw.key("stop_message").string(c.stop_message);
+      jw.key("complete").boolean(c.complete());
+      jw.key("points").begin_array();
       for (const CurvePoint& p : c.points) {
-        if ((!curves || json) && plot.empty()) break;
-        if (!rows.curve_row(id, p, extra)) {
-          result.summaries.push_back("cornering sweep: curve " + std::to_string(id) +
-                                     ": a value is not finite at ay = " + format_double(p.state.ay) +
-                                     " m/s^2; the row is not written");
+        if (!write_curve_point(jw, p)) {
+          result.summary += "cornering sweep: curve " + std::to_string(curve_id) + ": a value is not finite at ay = " +
+                            format_double(p.state.ay) + " m/s^2; the point is not written\n";
           result.incomplete = true;
         }
       }
-      if (line_per_curve || !c.complete()) result.summaries.push_back(curve_summary(id, c, variant));
-      result.incomplete = result.incomplete || !c.complete();
-      result.incomplete_curves += !c.complete();
-      result.points += c.points.size();
-      progress.count();
+      jw.end_array().end_object();
+      append_indented(result.json, jw.take(), 2);
     }
+    if (metrics) {
+      const CurveMetrics cm = curve_metrics(*w.tracer, c, metrics->at_ay);
+      result.metrics = metrics_row(curve_id, cm, *metrics, study.keys, w.values, w.gravity);
+      if (interrupt_flag().load()) result.incomplete = true;
+    }
+    if ((curves && !json) || !plot.empty()) {
+      for (const CurvePoint& p : c.points) {
+        if (!rows.curve_row(curve_id, p, w.extra)) {
+          result.summary += "cornering sweep: curve " + std::to_string(curve_id) + ": a value is not finite at ay = " +
+                            format_double(p.state.ay) + " m/s^2; the row is not written\n";
+          result.incomplete = true;
+        }
+      }
+    }
+    if (line_per_curve || !c.complete()) result.summary += curve_summary(curve_id, c, w.description) + "\n";
+    result.incomplete = result.incomplete || !c.complete();
+    result.points = c.points.size();
+    progress.count();
     result.rows = rows.take();
   };
-  auto done = [&](std::size_t i) {
-    VariantResult& result = results[i % results.size()];
+  auto done = [&](std::size_t j) {
+    CurveResult& result = results[j % results.size()];
+    const std::size_t id = shard.begin + j;
+    const std::size_t i = id / mans.size();
     points += result.points;
-    incomplete_curves += result.incomplete_curves;
+    incomplete_curves += result.incomplete && !result.skipped;
     if (out && json && !result.json.empty()) {
       out->write(first_curve ? result.json : ",\n" + result.json);
       first_curve = false;
@@ -232,32 +258,27 @@ int run_sweep_curves(const ModelArgs& model_args, const std::vector<Manoeuvre>& 
       out->write(result.rows);
     }
     if (metrics_out && !result.metrics.empty()) {
-      if (metrics->json) {
-        // Each variant's objects, joined into one array.
-        std::string joined;
-        std::size_t at = 0;
-        while (at < result.metrics.size()) {
-          const std::size_t end = result.metrics.find('\n', at);
-          const std::size_t stop = end == std::string::npos ? result.metrics.size() : end;
-          joined += first_metrics_row ? "" : ",\n";
-          joined.append(result.metrics, at, stop - at);
-          first_metrics_row = false;
-          at = stop + 1;
-        }
-        metrics_out->write(joined);
+      if (metrics->json) {  // each curve's object, joined into one array
+        std::string row = result.metrics;
+        if (!row.empty() && row.back() == '\n') row.pop_back();
+        metrics_out->write(first_metrics_row ? row : ",\n" + row);
+        first_metrics_row = false;
       } else {
         metrics_out->write(result.metrics);
       }
     }
     any_rows = any_rows || !result.rows.empty();
     if (!plot.empty()) text += result.rows;
-    for (const std::string& line : result.summaries) {
-      if (!line.empty()) progress.note(line);
+    std::size_t at = 0;
+    while (at < result.summary.size()) {
+      const std::size_t end = result.summary.find('\n', at);
+      progress.note(result.summary.substr(at, end - at));
+      at = end + 1;
     }
     skipped += result.skipped;
     if (result.incomplete) {
       incomplete = true;
-      if (n > 1 && !result.skipped) {
+      if (n > 1 && !result.skipped && i != last_failed) {
         std::vector<double> values;
         study.design.values(i, values);
         std::string variant;
@@ -265,23 +286,26 @@ int run_sweep_curves(const ModelArgs& model_args, const std::vector<Manoeuvre>& 
           variant += (k ? ", " : "") + study.keys[k] + " = " + format_double(values[k]);
         }
         failed_variants.push_back(variant);
+        last_failed = i;
       }
     }
     {
       std::lock_guard<std::mutex> lock(spare_mutex);
       spare.push_back(std::move(result.rows));
     }
-    result = VariantResult{};
+    result = CurveResult{};
   };
-  parallel_for(n, study_args.jobs, work, done);
+  parallel_for(run_curves, study_args.jobs, work, done);
   progress.finish();
 
+  const bool interrupted = interrupt_flag().load();
+  const std::string end_line = shard_last_line(shard, interrupted, incomplete);
   if (out) {
-    if (json) out->write(first_curve ? "  ]\n}\n" : "\n  ]\n}\n");
+    out->write(json ? std::string(first_curve ? "  ]\n}\n" : "\n  ]\n}\n") : end_line);
     out->commit();
   }
   if (metrics_out) {
-    if (metrics->json) metrics_out->write(first_metrics_row ? "]\n" : "\n]\n");
+    metrics_out->write(metrics->json ? std::string(first_metrics_row ? "]\n" : "\n]\n") : end_line);
     metrics_out->commit();
   }
   if (!failed_variants.empty()) {
@@ -289,11 +313,15 @@ int run_sweep_curves(const ModelArgs& model_args, const std::vector<Manoeuvre>& 
     for (const std::string& v : failed_variants) std::cerr << "\n  " << v;
     std::cerr << "\n";
   }
-  const bool interrupted = interrupt_flag().load();
   if (!line_per_curve) {  // a study or a long run: one line that says how it went
-    std::string summary = std::string("cornering ") + command + ": " + std::to_string(total_curves - skipped * mans.size()) +
-                          (total_curves == 1 ? " curve" : " curves");
-    if (n > 1) summary += " of " + std::to_string(n - skipped) + " variants";
+    const std::size_t traced = run_curves - skipped;
+    std::string summary = std::string("cornering ") + command + ": ";
+    if (shard.sharded) summary += "shard " + study_args.shard + ": ";
+    summary += std::to_string(traced) + (traced == 1 ? " curve" : " curves");
+    if (n > 1 && traced > 0) {
+      const std::size_t variants = (shard.begin + traced - 1) / mans.size() - shard.begin / mans.size() + 1;
+      summary += " of " + std::to_string(variants) + (variants == 1 ? " variant" : " variants");
+    }
     summary += ", " + std::to_string(points) + " points; ";
     summary += incomplete_curves == 0 ? std::string(total_curves == 1 ? "complete" : "all complete")
                                       : std::to_string(incomplete_curves) + " incomplete";
@@ -302,7 +330,7 @@ int run_sweep_curves(const ModelArgs& model_args, const std::vector<Manoeuvre>& 
   }
   if (interrupted) {
     std::cerr << "cornering sweep: interrupted; every point solved so far was written";
-    if (skipped > 0) std::cerr << " (" << skipped << " of " << n << " variants not started)";
+    if (skipped > 0) std::cerr << " (" << skipped << " of " << run_curves << " curves not started)";
     std::cerr << "\n";
   }
   int code = interrupted ? kInterrupted : incomplete ? kNoSteadyState : kOk;

@@ -3,7 +3,7 @@
 # Nothing is downloaded but Debian's own packages. Uses sudo when not root.
 set -eu
 packages="cmake make g++ libeigen3-dev libsundials-dev libcli11-dev catch2 libtomlplusplus-dev
-          libbenchmark-dev gnuplot-nox pkgconf"
+          libbenchmark-dev gnuplot-nox pkgconf parallel"
 if [ "$(id -u)" -ne 0 ]; then
   as_root=sudo
 else

@@ -50,6 +50,9 @@ class CsvWriter {
   /// Moves out the text written so far, to stream it; the next rows continue
   /// the same table.
   std::string take() { return std::exchange(text_, std::string()); }
+  /// Drops the text written so far and keeps its storage: write text(), then
+  /// clear(), and one buffer serves a whole run.
+  void clear() { text_.clear(); }
   /// Continues in `buffer`'s storage, dropping its content and the text
   /// written so far: a buffer returned after take() is reused, not regrown.
   void reuse(std::string buffer) {
