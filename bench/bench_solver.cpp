@@ -223,6 +223,26 @@ void BM_Curve(benchmark::State& state) {
 }
 BENCHMARK(BM_Curve)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
+/// The 30 constant-speed curves u = 10, 11, ..., 39 m/s of the whole-process
+/// figures of bench/run.sh (`cornering sweep --speed 10,...,39 --jobs 1`),
+/// traced in-process by one tracer: the per-point work without start-up,
+/// formatting or output.
+void BM_Sweep30(benchmark::State& state) {
+  CurveTracer tracer{Model(reference_vehicle())};
+  Curve curve;
+  long points = 0;
+  for (auto _ : state) {
+    for (int u = 10; u < 40; ++u) {
+      tracer.trace(Manoeuvre::constant_speed(u), curve);
+      points += static_cast<long>(curve.points.size());
+      benchmark::DoNotOptimize(curve.points.data());
+    }
+  }
+  state.counters["points/run"] = static_cast<double>(points) / state.iterations();
+  state.counters["points_per_s"] = benchmark::Counter(static_cast<double>(points), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_Sweep30)->Unit(benchmark::kMillisecond);
+
 /// The 20 m/s curve of other differentials and tyres, beside the locked one
 /// (arg 0, as BM_Curve/0): 1 open; 2 limited-slip with the bundled car's
 /// [limited_slip] (its clutch slips, sticks and slips again: two branches and

@@ -10,6 +10,7 @@ tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 
 median() { sort -g | awk '{a[NR]=$1} END {print (NR % 2) ? a[(NR+1)/2] : (a[NR/2] + a[NR/2+1]) / 2}'; }
+spread() { sort -g | awk '{a[NR]=$1} END {printf "%s-%s\n", a[1], a[NR]}'; }  # min-max
 ms_of() {  # wall milliseconds of one run of "$@" (bash's clock: no process forked to read it)
   local t0=$EPOCHREALTIME
   "$@" > /dev/null 2>&1
@@ -42,6 +43,33 @@ peak=$(/usr/bin/time -v "$cli" paper -o "$tmp/paper" 2>&1 >/dev/null | awk -F: '
 echo "- \`cornering paper -o DIR\` (figures 2-9, 20 curves): $(cat "$tmp/paper_ms") ms, peak memory $((peak / 1024)) MB"
 for i in $(seq 15); do ms_of "$cli" sweep --speed 10,20,30 -o "$tmp/s.csv"; done | median > "$tmp/sweep_ms"
 echo "- \`cornering sweep --speed 10,20,30\`: $(cat "$tmp/sweep_ms") ms"
+echo
+
+echo "## The whole process per point: 30 curves, u = 10, 11, ..., 39 m/s, --jobs 1 (wall time, median of 15 runs)"
+speeds=$(seq -s, 10 39)
+# The three commands interleaved, so a drift of the machine's speed hits all alike.
+for i in $(seq 15); do
+  ms_of "$cli" coeffs -o "$tmp/c.txt" >> "$tmp/start_all"
+  ms_of "$cli" metrics --speed "$speeds" --jobs 1 -o "$tmp/m30.csv" >> "$tmp/compute_all"
+  ms_of "$cli" sweep --speed "$speeds" --jobs 1 -o "$tmp/s30.csv" >> "$tmp/csv_all"
+done
+for f in start compute csv; do median < "$tmp/${f}_all" > "$tmp/${f}_ms"; spread < "$tmp/${f}_all" > "$tmp/${f}_range"; done
+points30=$(($(wc -l < "$tmp/s30.csv") - 1))
+# In-process: BM_Sweep30 on its own, 15 repetitions, each one's us per point.
+"$bench" --benchmark_filter='^BM_Sweep30$' --benchmark_repetitions=15 2>/dev/null |
+  awk '/^BM_Sweep30 / {for (i = 1; i <= NF; ++i) if ($i ~ /^points_per_s=/) {v = $i; sub(/points_per_s=/, "", v);
+       m = 1; if (v ~ /k\/s$/) m = 1e3; if (v ~ /M\/s$/) m = 1e6; sub(/[kM]?\/s$/, "", v); printf "%.3f\n", 1e6 / (v * m)}}' \
+  > "$tmp/inproc_all"
+inproc=$(median < "$tmp/inproc_all")
+per_point() { echo "scale=3; ($1 - $(cat "$tmp/start_ms")) * 1000 / $points30" | bc; }
+compute_pp=$(per_point "$(cat "$tmp/compute_ms")")
+csv_pp=$(per_point "$(cat "$tmp/csv_ms")")
+echo "- start-up (\`cornering coeffs\`): $(cat "$tmp/start_ms") ms (range $(cat "$tmp/start_range")); $points30 points"
+echo "- in-process (BM_Sweep30, same curves, one tracer): $inproc us per point (range $(spread < "$tmp/inproc_all"))"
+echo "- whole process, compute only (\`metrics\`, one row per curve): $(cat "$tmp/compute_ms") ms (range" \
+     "$(cat "$tmp/compute_range")), $compute_pp us per point after start-up, $(echo "scale=2; $compute_pp / $inproc" | bc)x in-process"
+echo "- whole process with the CSV (\`sweep -o FILE\`, $(($(wc -c < "$tmp/s30.csv") / 1024)) kB): $(cat "$tmp/csv_ms") ms (range" \
+     "$(cat "$tmp/csv_range")), $csv_pp us per point after start-up, $(echo "scale=2; $csv_pp / $inproc" | bc)x in-process"
 echo
 
 echo "## Parameter study: 200 variants x 3 curves (wall time, median of 3 runs)"
