@@ -47,8 +47,26 @@ ShardHeader parse_shard_line(const std::string& path, const std::string& line) {
   return h;
 }
 
-/// Reads a line (without its '\n'); false at the end of the file.
-bool read_line(std::istream& in, std::string& line) { return static_cast<bool>(std::getline(in, line)); }
+/// A CSV row of a study is a few hundred bytes; a longer line is no shard
+/// (/dev/zero, a binary file) and must not fill the memory.
+constexpr std::size_t kMaxLine = 1 << 20;
+
+/// Reads a line (without its '\n'); false at the end of the file. Throws
+/// Failure for a line longer than kMaxLine.
+bool read_line(std::istream& in, std::string& line, const std::string& path) {
+  line.clear();
+  std::streambuf* buffer = in.rdbuf();
+  for (;;) {
+    const int c = buffer->sbumpc();
+    if (c == std::char_traits<char>::eof()) {
+      in.setstate(std::ios::eofbit);
+      return !line.empty();
+    }
+    if (c == '\n') return true;
+    line += static_cast<char>(c);
+    if (line.size() > kMaxLine) throw Failure(kUsageError, path + ": a line longer than 1 MiB: not a shard file");
+  }
+}
 
 }  // namespace
 
@@ -74,7 +92,7 @@ Command add_merge(CLI::App& app) {
       std::ifstream in(path, std::ios::binary);
       if (!in) throw Failure(kIoError, "cannot read " + path + ": " + std::strerror(errno));
       std::string line;
-      if (!read_line(in, line)) throw Failure(kUsageError, path + ": empty, not a shard file");
+      if (!read_line(in, line, path)) throw Failure(kUsageError, path + ": empty, not a shard file");
       const ShardHeader h = parse_shard_line(path, line);
       if (!shards.empty()) {
         const ShardHeader& first = shards.begin()->second;
@@ -111,9 +129,9 @@ Command add_merge(CLI::App& app) {
       std::ifstream in(h.path, std::ios::binary);
       if (!in) throw Failure(kIoError, "cannot read " + h.path + ": " + std::strerror(errno));
       std::string line;
-      read_line(in, line);  // the shard line
+      read_line(in, line, h.path);  // the shard line
       std::string columns;
-      if (!read_line(in, columns)) throw Failure(kNoSteadyState, h.path + ": shard " + std::to_string(k) + " is cut short");
+      if (!read_line(in, columns, h.path)) throw Failure(kNoSteadyState, h.path + ": shard " + std::to_string(k) + " is cut short");
       if (header.empty()) {
         header = columns;
         buffer += header + "\n";
@@ -121,10 +139,10 @@ Command add_merge(CLI::App& app) {
         throw Failure(kUsageError, h.path + ": its columns differ from " + shards.begin()->second.path + "'s");
       }
       std::string end_state;
-      while (read_line(in, line)) {
+      while (read_line(in, line, h.path)) {
         if (line.rfind("#cornering-shard-end ", 0) == 0) {
           end_state = line.substr(line.rfind(' ') + 1);
-          if (in.peek() != std::char_traits<char>::eof()) {
+          if (in.rdbuf()->sgetc() != std::char_traits<char>::eof()) {
             throw Failure(kUsageError, h.path + ": rows after its end line");
           }
           break;

@@ -111,6 +111,17 @@ void validate_options(std::vector<std::string> words) {
   });
   expect_only_failure("parse_overrides()", {kUsageError}, [&] { (void)parse_overrides(model.set, "--set"); });
   expect_only_failure("model_options()", {kUsageError}, [&] { (void)model_options(model); });
+  expect_only_failure("shard_range()", {kUsageError}, [&] {
+    for (std::size_t total : {std::size_t{0}, std::size_t{1}, std::size_t{7}, std::size_t{1} << 40}) {
+      const ShardRange r = shard_range(study.shard, total);
+      if (r.begin > r.end || r.end > total) crash("shard_range() slice outside the study", study.shard);
+      // The slices of all K tile the study: this one ends where the next begins.
+      if (r.sharded && r.index + 1 < r.count &&
+          shard_range(std::to_string(r.index + 1) + "/" + std::to_string(r.count), total).begin != r.end) {
+        crash("shard_range() slices do not tile", study.shard);
+      }
+    }
+  });
 
   std::vector<VaryRange> ranges;
   double variants = 1.0;

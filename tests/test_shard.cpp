@@ -119,6 +119,9 @@ TEST_CASE("shard: merge names a missing, repeated, foreign, failed or cut-short 
   const test::CliResult notshard = merge({plain});
   CHECK(notshard.exit_code == 2);
   CHECK(notshard.err.find("not a shard file") != std::string::npos);
+  const test::CliResult zeros = merge({"/dev/zero"});  // one endless line: refused, not read into memory
+  CHECK(zeros.exit_code == 2);
+  CHECK(zeros.err.find("/dev/zero: a line longer than 1 MiB: not a shard file") != std::string::npos);
   // Bad --shard specs and JSON are usage errors before any work.
   for (const char* spec : {"4/4", "1", "a/2", "1/0", "-1/3", "1/2/3"}) {
     const test::CliResult r = test::run_cli(with(run, {"--shard", spec}));
