@@ -520,7 +520,7 @@ void Progress::note(const std::string& line) {
 void Progress::finish() {
   std::lock_guard<std::mutex> lock(mutex_);
   clear();
-  enabled_ = false;
+  enabled_.store(false);
 }
 
 void Progress::clear() {

@@ -178,7 +178,7 @@ class Progress {
   std::atomic<std::size_t> done_{0};
   std::string what_;
   std::string unit_;
-  bool enabled_;
+  std::atomic<bool> enabled_;  // read by count() on any thread, cleared by finish()
   std::mutex mutex_;
   std::chrono::steady_clock::time_point start_;
   std::chrono::steady_clock::time_point next_draw_;

@@ -845,10 +845,13 @@ std::string toml_number(double x) {
 }  // namespace
 
 std::string vehicle_file_text(const Vehicle& vehicle) {
-  std::string text = "# " + vehicle.name + ", as cornering read it (every --set applied). SI units, radians.\n";
-  for (char& c : text) {
-    if (static_cast<unsigned char>(c) < 0x20 && c != '\n') c = '?';
+  // The name in a comment: a line break there would end the comment and
+  // make the rest of the name TOML, so every control character is a '?'.
+  std::string name = vehicle.name;
+  for (char& c : name) {
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = '?';
   }
+  std::string text = "# " + name + ", as cornering read it (every --set applied). SI units, radians.\n";
   std::string section;
   Vehicle copy = vehicle;
   for (const KeySpec& s : kSchema) {

@@ -831,6 +831,13 @@ TEST_CASE("vehicle show prints a vehicle file that reads back to the same car", 
   CHECK(parsed.name == "say \"hi\" \\ there");
   CHECK(parsed.body.mass == 1234.5);
 
+  // A line break in the name stays inside its string: the comment above it cannot end early.
+  const Vehicle tricky = cornering::apply_overrides(cornering::reference_vehicle(),
+                                                    {{"name", "x\n[body]\nmass = 1.0"}}, "<test>", "--set");
+  const Vehicle back = cornering::parse_vehicle(cornering::vehicle_file_text(tricky), "<shown>");
+  CHECK(back.name == tricky.name);
+  CHECK(back.body.mass == 1200.0);
+
   const test::CliResult bad = test::run_cli({"vehicle", "show", "--differential", "limited"});
   CHECK(bad.exit_code == 2);
   const test::CliResult none = test::run_cli({"vehicle"});
