@@ -398,11 +398,9 @@ std::string clock_time(double seconds) {
   return buffer;
 }
 
-}  // namespace
+std::string invocation_fingerprint = "0";  // set_invocation
 
-namespace {
-std::string invocation_fingerprint = "0";
-}
+}  // namespace
 
 void set_invocation(int argc, const char* const* argv) {
   // The options that do not change what a shard holds are left out, with their values.
