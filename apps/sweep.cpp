@@ -6,6 +6,7 @@
 #include <iostream>
 #include <memory>
 #include <mutex>
+#include <optional>
 
 namespace cornering::cli {
 
@@ -140,10 +141,12 @@ int run_sweep_curves(const ModelArgs& model_args, const std::vector<Manoeuvre>& 
   std::size_t last_failed = static_cast<std::size_t>(-1);
 
   // What a worker keeps from one curve to the next of the same variant: the
-  // model's tracer (one KINSOL memory) and the variant's fields.
+  // model's tracer (one KINSOL memory), its row writer (with the variant's
+  // label columns) and the variant's fields.
   struct Worker {
     std::size_t variant = static_cast<std::size_t>(-1);
     std::unique_ptr<CurveTracer> tracer;
+    std::optional<CsvWriter> rows;
     std::vector<double> values;
     std::vector<std::string> extra;
     std::string description;
@@ -152,6 +155,7 @@ int run_sweep_curves(const ModelArgs& model_args, const std::vector<Manoeuvre>& 
     Curve curve;
   };
   std::vector<Worker> workers(static_cast<std::size_t>(study_args.jobs > 0 ? study_args.jobs : default_jobs()));
+  for (Worker& w : workers) w.rows.emplace(study.keys);
   // A curve's text goes from its worker to the calling thread, and the
   // buffer back to the next worker: no buffer grows from empty (copying
   // itself and faulting in fresh pages) for each curve.
@@ -186,11 +190,11 @@ int run_sweep_curves(const ModelArgs& model_args, const std::vector<Manoeuvre>& 
         o.ay_end = friction_limit_ay(model);  // linear tyres never fold
       }
       w.labels = model_labels(model);
+      w.rows->label_curves(model);
       w.tracer = std::make_unique<CurveTracer>(model, o);
       w.variant = i;
     }
-    CsvWriter rows(study.keys);
-    rows.label_curves(w.tracer->model());
+    CsvWriter& rows = *w.rows;
     {
       std::lock_guard<std::mutex> lock(spare_mutex);
       if (!spare.empty()) {

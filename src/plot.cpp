@@ -89,6 +89,14 @@ std::string plain_text(const std::string& label) {
 
 [[noreturn]] void bad_input(const std::string& message) { throw PlotError(PlotError::Kind::bad_input, message); }
 
+/// Refuses a table that already holds as many lines as one picture draws.
+void check_room_for_one_more(const CurveTable& table, const char* what) {
+  if (table.series.size() >= PlotLimits::max_curves) {
+    bad_input("the CSV holds more than " + std::to_string(PlotLimits::max_curves) + " " + what +
+              "; one picture draws at most that many");
+  }
+}
+
 /// The fields of one CSV line (RFC 4180: a field may be double-quoted, with
 /// "" for a quote inside). False if a quoted field is not closed.
 bool split_fields(std::string_view line, std::vector<std::string>& fields) {
@@ -500,10 +508,7 @@ CurveTable read_metrics_table(const std::vector<std::string>& header, CsvRows ro
     }
     auto found = index_of.find(group);
     if (found == index_of.end()) {
-      if (table.series.size() == PlotLimits::max_curves) {
-        bad_input("the CSV holds more than " + std::to_string(PlotLimits::max_curves) +
-                  " lines; one picture draws at most that many");
-      }
+      check_room_for_one_more(table, "lines");
       PlotSeries s;
       s.id = static_cast<long long>(table.series.size());
       s.name = bounded_title(name);
@@ -599,10 +604,7 @@ CurveTable read_curve_table(std::string_view text, const std::string& y_option, 
     xv *= x.scale;
     auto found = index_of.find(id);
     if (found == index_of.end()) {
-      if (table.series.size() == PlotLimits::max_curves) {
-        bad_input("the CSV holds more than " + std::to_string(PlotLimits::max_curves) +
-                  " curves; one picture draws at most that many");
-      }
+      check_room_for_one_more(table, "curves");
       PlotSeries s;
       s.id = id;
       double held = 0;
