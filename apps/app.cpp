@@ -2,7 +2,7 @@
 
 namespace cornering::cli {
 
-const char* command_list() { return "solve, sweep, metrics, simulate, paper, plot, coeffs, tyre, vehicle, merge"; }
+const char* command_list() { return "solve, sweep, metrics, map, simulate, paper, plot, coeffs, tyre, vehicle, merge"; }
 
 std::map<std::string, Command> build_app(CLI::App& app) {
   app.description("cornering " + std::string(cornering::version()) +
@@ -22,6 +22,7 @@ std::map<std::string, Command> build_app(CLI::App& app) {
   commands["metrics"] = add_metrics(app);
   commands["vehicle"] = add_vehicle(app);
   commands["merge"] = add_merge(app);
+  commands["map"] = add_map(app);
   return commands;
 }
 

@@ -15,6 +15,7 @@ configure_file(${PROJECT_SOURCE_DIR}/cmake/version.hpp.in
 # The core: the model, the solver, the continuation, vehicle and tyre files.
 add_library(cornering
   continuation.cpp
+  map.cpp
   metrics.cpp
   model.cpp
   simulation.cpp
@@ -46,6 +47,7 @@ add_library(cornering_io
   columns.cpp
   csv.cpp
   json.cpp
+  map_plot.cpp
   output.cpp
   plot.cpp
   study.cpp)

@@ -74,6 +74,55 @@ const std::vector<Column<CurvePoint>>& curve_point_columns() {
   return columns;
 }
 
+const std::vector<Column<MapPoint>>& map_point_columns() {
+  using R = MapPoint;
+  static const std::vector<Column<R>> columns = {
+      {"kind", "", "node (a grid node), fold (the limit curve: the handling curves fold) or stability (max Re lambda = 0)",
+       ColumnType::text, nullptr, [](const R& p) { return to_string(p.kind); }},
+      {"plane", "", "the map's inputs: steer-speed, radius-speed, ay-speed or ay-radius", ColumnType::text, nullptr,
+       [](const R& p) { return to_string(p.plane); }},
+      {"i", "-", "a node's index along its grid line (the first input); empty on a curve", ColumnType::optional_number,
+       [](const R& p) { return p.i >= 0 ? double(p.i) : NAN; }},
+      {"j", "-", "a node's grid line (the second input); empty on a curve", ColumnType::optional_number,
+       [](const R& p) { return p.j >= 0 ? double(p.j) : NAN; }},
+      {"branch", "-", "a curve point's curve (0, 1, ...); empty for a node", ColumnType::optional_number,
+       [](const R& p) { return p.branch >= 0 ? double(p.branch) : NAN; }},
+      {"x", "rad, m or m/s^2", "the first input: delta [rad], R [m] or ay [m/s^2], as the plane says",
+       ColumnType::number, [](const R& p) { return p.first; }},
+      {"y", "m/s or m", "the second input: u [m/s], or R [m] in the ay-radius plane", ColumnType::number,
+       [](const R& p) { return p.second; }},
+      {"status", "", "solved, beyond-limit, outside-range, physical-limit, not-converged or invalid; the state is empty unless solved",
+       ColumnType::text, nullptr, [](const R& p) { return to_string(p.status); }},
+  };
+  return columns;
+}
+
+const std::vector<Column<MapPoint>>& map_slope_columns() {
+  using R = MapPoint;
+  static const std::vector<Column<R>> columns = {
+      {"K_speed", "rad s^2/m", "dH/d ay at constant speed (H = delta - l rho): the constant-speed understeer gradient",
+       ColumnType::optional_number, [](const R& p) { return p.slopes.K_speed; }},
+      {"K_steer", "rad s^2/m", "dH/d ay at constant steer angle", ColumnType::optional_number,
+       [](const R& p) { return p.slopes.K_steer; }},
+      {"K_radius", "rad s^2/m", "dH/d ay at constant radius", ColumnType::optional_number,
+       [](const R& p) { return p.slopes.K_radius; }},
+      {"dH_du", "rad s/m", "dH/du at constant ay: with K_speed, the gradient of the handling surface over (ay, u)",
+       ColumnType::optional_number, [](const R& p) { return p.slopes.dH_du; }},
+      {"dH_drho", "rad m", "dH/d rho at constant ay: with K_radius, the gradient of the surface over (ay, rho)",
+       ColumnType::optional_number, [](const R& p) { return p.slopes.dH_drho; }},
+  };
+  return columns;
+}
+
+std::vector<std::string_view> map_columns() {
+  std::vector<std::string_view> names;
+  for (const Column<MapPoint>& c : map_point_columns()) names.push_back(c.name);
+  for (const Column<S>& c : steady_state_columns()) names.push_back(c.name);
+  for (const Column<MapPoint>& c : map_slope_columns()) names.push_back(c.name);
+  for (std::string_view c : {"vehicle", "differential", "tyre"}) names.push_back(c);
+  return names;
+}
+
 const std::vector<Column<SimulationSample>>& simulation_columns() {
   using R = SimulationSample;
 #define CORNERING_SAMPLE(member, unit, meaning) \
@@ -125,6 +174,9 @@ const ColumnInfo* find_column(std::string_view name) {
     v.push_back({"vehicle", "", "the vehicle file's name"});
     v.push_back({"differential", "", "locked, open or limited-slip"});
     v.push_back({"tyre", "", "the tyre model (with a tyre property file's name)"});
+    for (const auto* table : {&map_point_columns(), &map_slope_columns()}) {
+      for (const Column<MapPoint>& c : *table) v.push_back({c.name, c.unit, c.meaning});
+    }
     for (const Column<SimulationSample>& c : simulation_columns()) {
       bool known = false;
       for (const ColumnInfo& i : v) known = known || i.name == c.name;

@@ -91,10 +91,16 @@ namespace {
 
 using detail::format_number;
 
-/// A target of solve_on_branch: a value of the parameter (lambda = ay / g)
-/// to intercept, and where its answer goes.
+/// A stop at a bound of the model's range.
+bool is_bound(StopReason r) {
+  return r == StopReason::beta_bound || r == StopReason::delta_bound || r == StopReason::xi_bound ||
+         r == StopReason::speed_bound || r == StopReason::turn_reversed;
+}
+
+/// A target of solve_on_branch: a value of the component it is met on (the
+/// parameter lambda = ay / g, or the steer angle), and where its answer goes.
 struct Target {
-  double lambda;
+  double value;
   std::size_t index;
 };
 
@@ -224,8 +230,10 @@ class StabilityObserver {
   bool active_;
 };
 
-/// The target values of the parameter (solve_on_branch's requests), met in
-/// order along the direction of travel on the principal branch.
+/// The target values of solve_on_branch's requests, met in order along the
+/// principal branch: values of the parameter lambda = ay / g (component N of
+/// y), rising with ay, or of the steer angle (component kManoeuvre), rising
+/// in the direction `component_dir`.
 template <class Diff>
 class TargetObserver {
  public:
@@ -234,28 +242,37 @@ class TargetObserver {
   static constexpr int N = T::N;
 
   TargetObserver(const std::vector<Target>* targets, std::vector<SolveResult>* answers,
-                 std::vector<CurvePoint>* points = nullptr)
-      : targets_(targets), answers_(answers), points_(points) {}
+                 std::vector<CurvePoint>* points = nullptr, int component = N, double component_dir = 0.0)
+      : targets_(targets), answers_(answers), points_(points), component_(component), component_dir_(component_dir) {}
 
   bool active() const { return targets_ != nullptr; }
   bool all_reached() const { return targets_ && next_ == targets_->size(); }
+  /// The component of y the targets are values of, and the direction in which
+  /// they are met (0: with ay, the direction of travel).
+  int component() const { return component_; }
+  double component_dir() const { return component_dir_; }
 
-  /// Intercepts every pending target in (lambda_a, lambda_b] along dir.
+  /// Intercepts every pending target in (y_a, y_b] along the direction of
+  /// travel `dir` (of ay) or of the targets' component.
   void intercept(T& trace, const Vec& ya, const Vec& ta, const Vec& yb, double sb, double dir) {
     if (!targets_) return;
     auto& core = trace.core;
+    const int c = component_;
+    if (c != N) dir = component_dir_;
     while (next_ < targets_->size()) {
       const Target& tg = (*targets_)[next_];
-      if ((tg.lambda - yb[N]) * dir > 0.0) break;
+      if ((tg.value - yb[c]) * dir > 0.0) break;
       Vec y;
       SolveResult& answer = (*answers_)[tg.index];
-      if ((tg.lambda - ya[N]) * dir <= 0.0) {  // at the start point itself
+      if ((tg.value - ya[c]) * dir <= 0.0) {  // at the start point itself
         y = ya;
-        if (!core.solve_at(y, tg.lambda, core.options().solver.max_iterations)) y = ya;
-      } else if (!core.intercept(ya, ta, yb, sb, N, tg.lambda, y)) {
+        const bool solved = c == N ? core.solve_at(y, tg.value, core.options().solver.max_iterations)
+                                   : core.corrector(y, Vec::Unit(c), tg.value, core.options().solver.max_iterations);
+        if (!solved) y = ya;
+      } else if (!core.intercept(ya, ta, yb, sb, c, tg.value, y)) {
         answer.summary.status = SolveStatus::not_converged;
-        answer.summary.message =
-            detail::failure_message(core.last(), tg.lambda * core.g(), core.options().solver.residual_tolerance);
+        answer.summary.message = detail::failure_message(core.last(), (c == N ? tg.value : y[N]) * core.g(),
+                                                         core.options().solver.residual_tolerance);
         ++next_;
         continue;
       }
@@ -276,21 +293,29 @@ class TargetObserver {
     }
   }
 
-  /// Every pending target fails with `why`.
-  void fail_pending(double g, const std::string& why, const char* prefix = "no steady state at ay = ") {
+  /// Every pending target fails with `why` and `status`.
+  void fail_pending(double g, const std::string& why, const char* prefix = "no steady state at ",
+                    SolveStatus status = SolveStatus::not_converged) {
     if (!targets_) return;
     for (; next_ < targets_->size(); ++next_) {
       const Target& tg = (*targets_)[next_];
       SolveResult& answer = (*answers_)[tg.index];
-      answer.summary.status = SolveStatus::not_converged;
-      answer.summary.message = prefix + format_number(tg.lambda * g) + " m/s^2: " + why;
+      answer.summary.status = status;
+      answer.summary.message = prefix + describe(tg.value, g) + ": " + why;
     }
   }
 
  private:
+  /// "ay = 4 m/s^2" or "delta = 0.05 rad"
+  std::string describe(double value, double g) const {
+    return component_ == N ? "ay = " + format_number(value * g) + " m/s^2" : "delta = " + format_number(value) + " rad";
+  }
+
   const std::vector<Target>* targets_;
   std::vector<SolveResult>* answers_;
   std::vector<CurvePoint>* points_;
+  int component_;
+  double component_dir_;
   std::size_t next_ = 0;
 };
 
@@ -529,20 +554,24 @@ class Driver {
   using Core = detail::Arclength<Diff>;
   using Vec = typename Core::Vec;
   static constexpr int N = Core::N;
+  /// The component of y that is the steer angle (constant speed and radius).
+  static constexpr int kSteer = Core::System::kManoeuvre;
 
   Driver(EngineT& engine, const ContinuationOptions& options) : engine_(engine), opt_(options) {}
 
   /// Traces one curve. With targets (sorted along the direction of travel), it
   /// intercepts them on the principal branch and stops at the first fold.
+  /// The targets are values of component `component` of y (N: lambda;
+  /// kManoeuvre: the steer angle, met rising in `component_dir`).
   void run(Curve& curve, const std::vector<Target>* targets = nullptr, std::vector<SolveResult>* answers = nullptr,
-           std::vector<CurvePoint>* points = nullptr) {
+           std::vector<CurvePoint>* points = nullptr, int component = N, double component_dir = 0.0) {
     curve.manoeuvre = engine_.system().manoeuvre();
     curve.points.clear();
     curve.stop_message.clear();
     curve.corrector_solves = curve.corrector_iterations = curve.rejected_steps = 0;
     const long evaluations_before = engine_.evaluations();
     Core core(engine_, opt_, curve);
-    TargetObserver<Diff> target_observer(targets, answers, points);
+    TargetObserver<Diff> target_observer(targets, answers, points, component, component_dir);
     trace_curve(core, curve, target_observer);
     curve.residual_evaluations = engine_.evaluations() - evaluations_before;
     if (!curve.points.empty() && curve.points.back().kind == PointKind::regular) {
@@ -607,7 +636,8 @@ class Driver {
     if (const std::optional<Stop> out = RangeObserver<Diff>::outside(trace, y, true)) {
       // The model's small-angle range is exceeded from the start.
       stop(curve, {StopReason::start_failed, start() + "where the steady state is outside the model's range: " + out->message});
-      targets.fail_pending(g, curve.stop_message, "no steady state within the model's range at ay = ");
+      targets.fail_pending(g, curve.stop_message, "no steady state within the model's range at ",
+                           SolveStatus::outside_range);
       return;
     }
     Vec t;
@@ -615,6 +645,12 @@ class Driver {
       return refuse(StopReason::start_failed, start() + "where the steady state is singular (no tangent)");
     }
     if (t[N] * (dir == 0.0 ? 1.0 : dir) < 0.0) t = -t;
+    // Targets on the steer angle: the branch is followed the way it turns to them.
+    if (targets.active() && targets.component() != N && t[targets.component()] * targets.component_dir() < 0.0) {
+      t = -t;
+      dir = -dir;
+      trace.dir = dir;
+    }
     trace.emit(y, t, PointKind::start);
     if (dir == 0.0) {
       targets.intercept(trace, y, t, y, 0.0, 1.0);
@@ -713,8 +749,10 @@ class Driver {
           trace.emit(y_fold, folds.t_fold(), PointKind::fold, true);
           ++trace.folds;
           if (targets.active()) {
-            targets.fail_pending(g, "it is beyond the limit of this manoeuvre: the largest steady-state ay is " +
-                                        format_number(y_fold[N] * g) + " m/s^2 (a fold of the curve)");
+            targets.fail_pending(g,
+                                 "it is beyond the limit of this manoeuvre: the largest steady-state ay is " +
+                                     format_number(y_fold[N] * g) + " m/s^2 (a fold of the curve)",
+                                 "no steady state at ", SolveStatus::beyond_limit);
             ended = Stop{StopReason::reached_ay_end, "stopped at the first fold"};
           }
           trace.from = &folds.y_fold();
@@ -764,7 +802,10 @@ class Driver {
       ds = std::min(opt_.max_step, ds * (1.0 + ease * ease));
       if (std::acos(std::clamp(turn_cos, -1.0, 1.0)) > 0.5 * radians_from_degrees(opt_.max_turn_deg)) ds *= 0.7;
     }
-    targets.fail_pending(g, "the curve stopped before it: " + curve.stop_message);
+    targets.fail_pending(g, "the curve stopped before it: " + curve.stop_message, "no steady state at ",
+                         curve.stop == StopReason::physical_limit ? SolveStatus::infeasible
+                         : is_bound(curve.stop)                   ? SolveStatus::outside_range
+                                                                  : SolveStatus::not_converged);
   }
 
   EngineT& engine_;
@@ -819,37 +860,57 @@ void CurveTracer::trace(const Manoeuvre& manoeuvre, Curve& curve) {
 
 std::vector<SolveResult> CurveTracer::solve_on_branch(const Manoeuvre& manoeuvre, const std::vector<double>& ay,
                                                       std::vector<CurvePoint>* points) {
-  std::vector<SolveResult> answers(ay.size());
-  if (points) points->assign(ay.size(), CurvePoint{});
-  for (std::size_t i = 0; i < ay.size(); ++i) {
+  return solve_on_branch(manoeuvre, BranchParameter::ay, ay, points);
+}
+
+std::vector<SolveResult> CurveTracer::solve_on_branch(const Manoeuvre& manoeuvre, BranchParameter parameter,
+                                                      const std::vector<double>& values,
+                                                      std::vector<CurvePoint>* points) {
+  const bool steer = parameter == BranchParameter::steer;
+  std::vector<SolveResult> answers(values.size());
+  if (points) points->assign(values.size(), CurvePoint{});
+  for (std::size_t i = 0; i < values.size(); ++i) {
     std::string why;
     if (auto m = check(manoeuvre, impl_->model.range())) {
       why = "invalid manoeuvre: " + *m;
-    } else if (auto a = check_ay(manoeuvre, ay[i])) {
+    } else if (steer && manoeuvre.kind == ManoeuvreKind::constant_steer) {
+      why = "the steer angle is held by this manoeuvre";
+    } else if (steer && !std::isfinite(values[i])) {
+      why = "the steer angle must be a finite number";
+    } else if (auto a = steer ? std::nullopt : check_ay(manoeuvre, values[i])) {
       why = *a;
     }
     if (!why.empty()) {
       answers[i].summary.status = SolveStatus::invalid_request;
-      answers[i].summary.message = "invalid request at ay = " + format_number(ay[i]) + " m/s^2: " + why;
+      answers[i].summary.message = "invalid request at " +
+                                   (steer ? "delta = " + format_number(values[i]) + " rad"
+                                          : "ay = " + format_number(values[i]) + " m/s^2") +
+                                   ": " + why;
     }
   }
   const double g = impl_->model.vehicle().gravity;
-  // One trace per direction from ay = 0, intercepting the requests in order.
+  // One trace per direction from ay = 0 (steer angles: per sign), intercepting the requests in order.
   for (const double dir : {1.0, -1.0}) {
     std::vector<Target> targets;
-    for (std::size_t i = 0; i < ay.size(); ++i) {
+    for (std::size_t i = 0; i < values.size(); ++i) {
       if (answers[i].summary.status == SolveStatus::invalid_request) continue;
-      if ((dir > 0.0 && ay[i] >= 0.0) || (dir < 0.0 && ay[i] < 0.0)) targets.push_back({ay[i] / g, i});
+      if ((dir > 0.0 && values[i] >= 0.0) || (dir < 0.0 && values[i] < 0.0)) {
+        targets.push_back({steer ? values[i] : values[i] / g, i});
+      }
     }
     if (targets.empty()) continue;
     std::sort(targets.begin(), targets.end(),
-              [dir](const Target& a, const Target& b) { return a.lambda * dir < b.lambda * dir; });
+              [dir](const Target& a, const Target& b) { return a.value * dir < b.value * dir; });
     ContinuationOptions o = impl_->options;
     o.ay_start = 0.0;
-    o.ay_end = targets.back().lambda * g;
+    o.ay_end.reset();
+    if (!steer) o.ay_end = targets.back().value * g;
     if (o.ay_end == 0.0) o.ay_end.reset();
     Curve curve;
-    impl_->with_driver(manoeuvre, o, [&](auto& driver) { driver.run(curve, &targets, &answers, points); });
+    impl_->with_driver(manoeuvre, o, [&](auto& driver) {
+      using D = std::decay_t<decltype(driver)>;
+      driver.run(curve, &targets, &answers, points, steer ? D::kSteer : D::N, steer ? dir : 0.0);
+    });
   }
   return answers;
 }

@@ -185,4 +185,33 @@ bool CsvWriter::curve_row(int curve, const CurvePoint& p, const std::vector<std:
   return true;
 }
 
+void CsvWriter::map_header() { header(map_columns()); }
+
+bool CsvWriter::map_row(const MapPoint& p) {
+  const std::size_t mark = text_.size();
+  char row[kFieldBytes * 16];
+  char* at = row;
+  if (map_point_columns().size() > 15 || !format_fields(map_point_columns(), p, at, row + sizeof row, true)) return false;
+  *at++ = ',';
+  text_.append(row, at);
+  if (p.status == MapStatus::solved) {
+    if (!state_fields(p.state)) {
+      text_.resize(mark);
+      return false;
+    }
+  } else {
+    text_.append(steady_state_columns().size() - 1, ',');  // no steady state: empty fields
+  }
+  at = row;
+  *at++ = ',';
+  if (map_slope_columns().size() > 15 || !format_fields(map_slope_columns(), p, at, row + sizeof row, true)) {
+    text_.resize(mark);
+    return false;
+  }
+  text_.append(row, at);
+  text_ += labels_;
+  text_ += '\n';
+  return true;
+}
+
 }  // namespace cornering

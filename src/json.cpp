@@ -192,6 +192,25 @@ bool write_curve_point(JsonWriter& json, const CurvePoint& p) {
   return true;
 }
 
+bool write_map_point(JsonWriter& json, const MapPoint& p) {
+  const bool solved = p.status == MapStatus::solved;
+  if (!all_finite(map_point_columns(), p) || (solved && !all_finite(steady_state_columns(), p.state))) return false;
+  json.begin_object();
+  write_members(json, map_point_columns(), p);
+  json.key("state");
+  if (solved) {
+    json.begin_object();
+    write_members(json, steady_state_columns(), p.state);
+    json.end_object();
+  } else {
+    json.null();
+  }
+  write_members(json, map_slope_columns(), p);
+  if (!solved) json.key("message").string(p.message);
+  json.end_object();
+  return true;
+}
+
 std::string steady_state_json(const SteadyState& state) {
   JsonWriter json;
   if (!write_steady_state(json, state)) return {};

@@ -4,6 +4,7 @@
 #include "cornering/output.hpp"
 
 #include <algorithm>
+#include <functional>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -1016,13 +1017,19 @@ void plot_curves(const std::string& csv_text, const std::string& output, const P
 
 void plot_table(const CurveTable& table, const std::string& output, const PlotOptions& options) {
   check_plot_output(output);
+  if (table.series.empty()) throw PlotError(PlotError::Kind::bad_input, "nothing to draw");
+  render_picture([&](bool png) { return gnuplot_script(table, options, png); }, output, options);
+}
+
+void render_picture(const std::function<std::string(bool png)>& script, const std::string& output,
+                    const PlotOptions& options) {
+  check_plot_output(output);
   const std::string ext = lower_extension(output);
   if (options.width < 100 || options.height < 100 || options.width > 10000 || options.height > 10000) {
     throw PlotError(PlotError::Kind::bad_input, "the picture size must be between 100 and 10000");
   }
-  if (table.series.empty()) throw PlotError(PlotError::Kind::bad_input, "nothing to draw");
   std::string picture, messages;
-  const int status = run_gnuplot(gnuplot_script(table, options, ext == ".png"), options.cancel, picture, messages);
+  const int status = run_gnuplot(script(ext == ".png"), options.cancel, picture, messages);
   messages = printable_line(messages.size() > 600 ? messages.substr(0, 600) + "..." : messages);
   if (status != 0) {
     throw PlotError(PlotError::Kind::gnuplot_failed, "gnuplot failed (exit " + std::to_string(status) + "): " + messages);

@@ -4,6 +4,7 @@
 #pragma once
 
 #include "cornering/continuation.hpp"
+#include "cornering/map.hpp"
 #include "cornering/simulation.hpp"
 #include "cornering/steady_state.hpp"
 
@@ -35,6 +36,15 @@ struct Column {
 const std::vector<Column<SteadyState>>& steady_state_columns();
 /// The columns a curve adds after a point's state (understeer_gradient, point).
 const std::vector<Column<CurvePoint>>& curve_point_columns();
+
+/// The columns a map row starts with (kind, plane, i, j, branch, x, y,
+/// status); the steady-state columns follow, then map_slope_columns().
+const std::vector<Column<MapPoint>>& map_point_columns();
+/// The slopes of the handling surface at a map row (K_speed ... dH_drho).
+const std::vector<Column<MapPoint>>& map_slope_columns();
+/// The columns of `cornering map`: map_point_columns(), the steady-state
+/// columns, map_slope_columns(), then vehicle, differential, tyre.
+std::vector<std::string_view> map_columns();
 
 /// The columns of a simulated run's time history (`cornering simulate`).
 const std::vector<Column<SimulationSample>>& simulation_columns();

@@ -120,6 +120,12 @@ struct Curve {
   std::vector<double> fold_ay() const;
 };
 
+/// What the requests of CurveTracer::solve_on_branch are values of.
+enum class BranchParameter {
+  ay,     ///< the lateral acceleration [m/s^2]
+  steer,  ///< the steer angle [rad] (constant speed or radius; the branch is followed the way it turns to them)
+};
+
 /// Traces handling curves of one model. Owns one KINSOL memory reused by every
 /// curve it traces; use one tracer per thread.
 class CurveTracer {
@@ -142,6 +148,13 @@ class CurveTracer {
   /// answer did not converge is left default.
   std::vector<SolveResult> solve_on_branch(const Manoeuvre& manoeuvre, const std::vector<double>& ay,
                                            std::vector<CurvePoint>* points = nullptr);
+  /// The same for requests that are values of `parameter`: at constant speed
+  /// and steer angles, the steady states at held (delta, u), the nodes of a
+  /// map (map.hpp). A request past the first fold fails with
+  /// SolveStatus::beyond_limit; one the curve cannot reach before a bound of
+  /// the model's range, with SolveStatus::outside_range.
+  std::vector<SolveResult> solve_on_branch(const Manoeuvre& manoeuvre, BranchParameter parameter,
+                                           const std::vector<double>& values, std::vector<CurvePoint>* points = nullptr);
 
   const Model& model() const;
   const ContinuationOptions& options() const;

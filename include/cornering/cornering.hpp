@@ -17,6 +17,7 @@
 #include "cornering/differential.hpp"
 #include "cornering/json.hpp"
 #include "cornering/linear_theory.hpp"
+#include "cornering/map.hpp"
 #include "cornering/metrics.hpp"
 #include "cornering/manoeuvre.hpp"
 #include "cornering/model.hpp"

@@ -42,6 +42,10 @@ class CsvWriter {
   void label_curves(const Model& model);
   /// A curve row; the understeer gradient is written empty at a fold.
   bool curve_row(int curve, const CurvePoint& p, const std::vector<std::string>& extra = {});
+  /// The header and a row of a map (`cornering map`): the state's fields
+  /// are empty where the node has none. The labels are label_curves()'s.
+  void map_header();
+  bool map_row(const MapPoint& p);
   /// The header and a row of a simulated run's time history.
   void simulation_header();
   bool simulation_row(const SimulationSample& s);

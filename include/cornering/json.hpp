@@ -8,6 +8,7 @@
 #pragma once
 
 #include "cornering/continuation.hpp"
+#include "cornering/map.hpp"
 #include "cornering/steady_state.hpp"
 
 #include <stdexcept>
@@ -94,6 +95,13 @@ bool write_steady_state(JsonWriter& json, const SteadyState& state,
 /// then those of the curve CSV's point columns ("understeer_gradient", null
 /// at a fold; "point"). False, writing nothing, when a value is not finite.
 bool write_curve_point(JsonWriter& json, const CurvePoint& point);
+
+/// One row of a map as an object: the members of map_point_columns(), then
+/// "state" (the object of write_steady_state, or null where the node has no
+/// steady state), then the slopes (null where undefined), then "message"
+/// where there is no steady state. False, writing nothing, when a value is
+/// not finite.
+bool write_map_point(JsonWriter& json, const MapPoint& point);
 
 /// One steady state as one line of JSON text (see write_steady_state); empty
 /// when a value is not finite.

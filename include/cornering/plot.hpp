@@ -11,6 +11,7 @@
 #pragma once
 
 #include <atomic>
+#include <functional>
 #include <cmath>
 #include <cstddef>
 #include <optional>
@@ -154,5 +155,23 @@ void check_plot_output(const std::string& output);
 /// Draws every curve of `csv_text` (one line per curve id, folds marked) into
 /// `output`, a .png or .svg file, written whole or not at all. Throws PlotError.
 void plot_curves(const std::string& csv_text, const std::string& output, const PlotOptions& options = {});
+
+/// Runs gnuplot on the script `script(png)` makes (it sets the terminal,
+/// pngcairo or svg, with `set output` to standard output, and holds nothing
+/// but numbers of ours, fixed commands and gnuplot_quote'd text) and writes the picture into `output`
+/// whole or not at all. Throws PlotError.
+void render_picture(const std::function<std::string(bool png)>& script, const std::string& output,
+                    const PlotOptions& options);
+
+class Model;
+struct SteadyStateMap;
+/// Draws a map (map.hpp) into `output`, a .png or .svg file. Over steer (or
+/// radius) and speed: the MAP, level curves of rho and of beta over the two
+/// inputs with the limit and stability curves, unstable nodes shaded, nodes
+/// without a steady state greyed. Over ay and speed (or radius): the handling
+/// surface delta - l rho as level curves, with the constant-speed,
+/// constant-steer and constant-radius curves of `model` through the grid's
+/// middle node. Throws PlotError.
+void plot_map(const Model& model, const SteadyStateMap& map, const std::string& output, const PlotOptions& options = {});
 
 }  // namespace cornering

@@ -33,6 +33,8 @@ enum class SolveStatus {
   not_converged,    ///< Newton did not reach the tolerance
   infeasible,       ///< the iteration met a physical limit (lifted wheel, ...)
   invalid_request,  ///< the manoeuvre or ay cannot be asked for
+  beyond_limit,     ///< past the first fold of the principal branch: no steady state there on it
+  outside_range,    ///< the principal branch leaves the model's range before the request
 };
 
 /// What the solver did. Failure is a result to inspect, not an exception.

@@ -103,7 +103,12 @@ class SteadyStateSystem {
   /// meaningful only when the result is ok.
   template <class T>
   Feasibility operator()(const Point<T>& y, Residual<T>& F, Forces<T>* forces = nullptr) const {
-    const Kinematics<T> k = unpack(y);
+    return residual(unpack(y), F, forces);
+  }
+
+  /// F of a motion k (whatever is held): the scaled residual, or the physical limit met.
+  template <class T>
+  Feasibility residual(const Kinematics<T>& k, Residual<T>& F, Forces<T>* forces = nullptr) const {
     if (!std::isfinite(value_of(k.u2))) return {Feasibility::Code::non_finite, 0};
     Forces<T> local;
     Forces<T>& f = forces ? *forces : local;
@@ -122,6 +127,64 @@ class SteadyStateSystem {
   double g_;
   double l_;
   double moment_scale_;
+};
+
+/// The same equations with both inputs a driver sets free (the map, map.hpp):
+/// w = (y of constant speed, u / speed_scale), that is (beta, delta, spins,
+/// Mz2 / (m g l), lambda = ay / g, u / speed_scale), N equations in N + 2
+/// unknowns. Its solutions form the two-dimensional set of every steady state
+/// of the car; a manoeuvre is one more equation on w.
+template <class Diff>
+class InputSystem {
+ public:
+  using Base = SteadyStateSystem<Diff>;
+  static constexpr int N = Base::N;
+  static constexpr int W = N + 2;
+  static constexpr int kBeta = Base::kBeta;
+  static constexpr int kDelta = Base::kManoeuvre;
+  static constexpr int kLambda = Base::kLambda;
+  static constexpr int kSpeed = N + 1;
+  /// u is carried as u / speed_scale so that every entry of w is O(1).
+  static constexpr double speed_scale = 10.0;
+
+  template <class T>
+  using Point = Eigen::Matrix<T, W, 1>;
+  template <class T>
+  using Residual = typename Base::template Residual<T>;
+
+  InputSystem(const Model& model, int regime = 0) : base_(model, Manoeuvre::constant_speed(1.0), regime) {}
+  InputSystem(const Model&& model, int regime = 0) = delete;
+
+  const Model& model() const { return base_.model(); }
+  int regime() const { return base_.regime(); }
+  void set_regime(int regime) { base_.set_regime(regime); }
+  double gravity() const { return base_.gravity(); }
+
+  /// The motion at w: as at constant speed, with u from w (rho = ay / u^2).
+  template <class T>
+  Kinematics<T> unpack(const Point<T>& w) const {
+    Kinematics<T> k = base_.unpack(typename Base::template Point<T>(w.template head<N + 1>()));
+    const T u = speed_scale * w[kSpeed];
+    k.u2 = u * u;
+    k.rho = k.ay / k.u2;
+    return k;
+  }
+
+  /// w of a motion with u = sqrt(k.u2) > 0.
+  Point<double> pack(const Kinematics<double>& k) const {
+    Point<double> w;
+    w.template head<N + 1>() = base_.pack(k);  // (the held speed does not enter pack)
+    w[kSpeed] = std::sqrt(k.u2) / speed_scale;
+    return w;
+  }
+
+  template <class T>
+  Feasibility operator()(const Point<T>& w, Residual<T>& F, Forces<T>* forces = nullptr) const {
+    return base_.residual(unpack(w), F, forces);
+  }
+
+ private:
+  Base base_;
 };
 
 }  // namespace cornering::detail

@@ -1,0 +1,296 @@
+// `cornering map`: every steady state of the car over two inputs (the MAP,
+// the handling surface), with the limit and stability curves.
+#include "commands.hpp"
+
+#include "cornering/json.hpp"
+#include "cornering/map.hpp"
+#include "cornering/plot.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <iostream>
+#include <memory>
+#include <optional>
+
+namespace cornering::cli {
+
+namespace {
+
+struct MapArgs {
+  ModelArgs model;
+  std::vector<std::string> steer_deg, speed, radius, ay;  // as typed
+  std::string output = "-";
+  std::string format = "csv";
+  std::string plot;
+  bool no_curves = false;
+  int jobs = 0;
+  bool quiet = false;
+  std::string shard;
+};
+
+/// The values of a grid option: A:B:N (N values from A to B, both included)
+/// or a comma-separated list of numbers, times `scale`.
+std::vector<double> grid_values(const std::vector<std::string>& items, const char* option, double scale) {
+  std::vector<double> values;
+  auto number = [&](const std::string& text, const std::string& item) {
+    std::size_t used = 0;
+    double x = 0.0;
+    try {
+      x = std::stod(text, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used == 0 || used != text.size() || !std::isfinite(x)) {
+      throw Failure(kUsageError, std::string(option) + " " + item + ": expected a number or A:B:N");
+    }
+    return x;
+  };
+  for (const std::string& item : items) {
+    const std::size_t c1 = item.find(':');
+    if (c1 == std::string::npos) {
+      values.push_back(number(item, item) * scale);
+      continue;
+    }
+    const std::size_t c2 = item.find(':', c1 + 1);
+    if (c2 == std::string::npos || item.find(':', c2 + 1) != std::string::npos) {
+      throw Failure(kUsageError, std::string(option) + " " + item + ": expected A:B:N (N values from A to B)");
+    }
+    const double a = number(item.substr(0, c1), item), b = number(item.substr(c1 + 1, c2 - c1 - 1), item);
+    const double n = number(item.substr(c2 + 1), item);
+    if (!(n >= 1 && n <= 100000 && n == std::floor(n))) {
+      throw Failure(kUsageError, std::string(option) + " " + item + ": N must be a whole number from 1 to 100000");
+    }
+    if (n == 1 && a != b) throw Failure(kUsageError, std::string(option) + " " + item + ": one value needs A = B");
+    const int count = static_cast<int>(n);
+    for (int k = 0; k < count; ++k) values.push_back((count == 1 ? a : a + (b - a) * k / (count - 1)) * scale);
+  }
+  if (values.size() > 100000) throw Failure(kUsageError, std::string(option) + ": at most 100000 values");
+  return values;
+}
+
+/// The plane and grid the options ask for.
+MapGrid grid_of(const MapArgs& a) {
+  const bool steer = !a.steer_deg.empty(), speed = !a.speed.empty(), radius = !a.radius.empty(), ay = !a.ay.empty();
+  MapGrid g;
+  if (steer && speed && !radius && !ay) {
+    g.plane = MapPlane::steer_speed;
+    g.first = grid_values(a.steer_deg, "--steer-deg", radians_from_degrees(1.0));
+    g.second = grid_values(a.speed, "--speed", 1.0);
+  } else if (radius && speed && !steer && !ay) {
+    g.plane = MapPlane::radius_speed;
+    g.first = grid_values(a.radius, "--radius", 1.0);
+    g.second = grid_values(a.speed, "--speed", 1.0);
+  } else if (ay && speed && !steer && !radius) {
+    g.plane = MapPlane::ay_speed;
+    g.first = grid_values(a.ay, "--ay", 1.0);
+    g.second = grid_values(a.speed, "--speed", 1.0);
+  } else if (ay && radius && !steer && !speed) {
+    g.plane = MapPlane::ay_radius;
+    g.first = grid_values(a.ay, "--ay", 1.0);
+    g.second = grid_values(a.radius, "--radius", 1.0);
+  } else {
+    throw Failure(kUsageError,
+                  "map takes two inputs: --steer-deg and --speed (the MAP), --radius and --speed, --ay and --speed, "
+                  "or --ay and --radius (the handling surface)");
+  }
+  if (g.nodes() > 10'000'000) throw Failure(kUsageError, "the grid has more than 10 million nodes");
+  return g;
+}
+
+int run_map(const MapArgs& args) {
+  MapGrid grid = grid_of(args);
+  const ModelOptions options = model_options(args.model);
+  if (const std::string why = grid.invalid_reason(options.range); !why.empty()) {
+    throw Failure(kUsageError, "map: " + why);
+  }
+  std::vector<NamedFile> outputs = {{"-o", args.output}};
+  if (!args.plot.empty()) outputs.push_back({"--plot", args.plot});
+  check_distinct_files(model_inputs(args.model), outputs);
+  check_output_path_or_fail(args.output);
+  if (!args.plot.empty()) {
+    try {
+      check_plot_output(args.plot);
+    } catch (const PlotError& e) {
+      throw Failure(kUsageError, "--plot " + args.plot + ": " + e.what());
+    }
+  }
+  const Vehicle vehicle = load_vehicle(args.model);
+  const Model model(vehicle, options);
+  const bool json_format = args.format == "json";
+  // --shard K/N: a slice of the grid lines; the boundary curves go with the last slice.
+  const ShardRange shard = shard_range(args.shard, grid.second.size());
+  if (shard.sharded && (json_format || !args.plot.empty())) {
+    throw Failure(kUsageError, std::string("--shard writes CSV slices for `cornering merge`: ") +
+                                   (json_format ? "drop --format json" : "drop --plot (draw the merged map)"));
+  }
+  const bool last_slice = !shard.sharded || shard.index + 1 == shard.count;
+
+  MapOptions mo;
+  mo.continuation.cancel = &interrupt_flag();
+  mo.cancel = &interrupt_flag();
+  mo.fold_curve = mo.stability_curve = !args.no_curves;
+  const std::size_t lines = shard.end - shard.begin;
+  const int jobs = args.jobs;
+  std::vector<std::unique_ptr<MapBuilder>> builders(in_flight_limit(jobs) + 1);
+  std::vector<std::vector<MapPoint>> results(in_flight_limit(jobs));
+  std::vector<MapPoint> all_nodes;  // kept only for --plot
+  CsvWriter csv;
+  csv.label_curves(model);
+  JsonWriter json(2);
+  std::optional<Output> out;
+  out.emplace(args.output);
+  if (json_format) {
+    json.begin_object();
+    json.key("plane").string(to_string(grid.plane));
+    json.key("nodes").begin_array();
+  } else {
+    if (shard.sharded) out->write(shard_first_line(shard, "lines"));
+    csv.map_header();
+  }
+  std::size_t solved = 0, empty = 0, bad_rows = 0;
+  Progress progress(lines, "map", "lines", args.quiet);
+  std::mutex builders_mutex;
+  auto builder_for = [&](int worker) -> MapBuilder& {
+    std::lock_guard<std::mutex> lock(builders_mutex);
+    auto& b = builders[static_cast<std::size_t>(worker) % builders.size()];
+    if (!b) b = std::make_unique<MapBuilder>(model, mo);
+    return *b;
+  };
+  std::atomic<std::size_t> skipped{0};
+  auto work = [&](std::size_t k, int worker) {
+    std::vector<MapPoint>& r = results[k % results.size()];
+    r.clear();
+    if (interrupt_flag().load()) {
+      ++skipped;
+      return;
+    }
+    builder_for(worker).line(grid, shard.begin + k, r);
+  };
+  auto write_point = [&](const MapPoint& p) {
+    const bool ok = json_format ? write_map_point(json, p) : csv.map_row(p);
+    if (!ok) ++bad_rows;
+  };
+  auto done = [&](std::size_t k) {
+    progress.count();
+    std::vector<MapPoint>& r = results[k % results.size()];
+    for (const MapPoint& p : r) {
+      (p.status == MapStatus::solved ? solved : empty) += 1;
+      write_point(p);
+    }
+    if (!args.plot.empty()) all_nodes.insert(all_nodes.end(), r.begin(), r.end());
+    r.clear();
+    out->write(json_format ? json.take() : csv.take());
+  };
+  parallel_for(lines, jobs, work, done);
+  progress.finish();
+
+  MapBoundaries boundaries;
+  if (last_slice && !args.no_curves && !interrupt_flag().load()) {
+    MapBuilder b(model, mo);
+    boundaries = b.boundaries(grid);
+  }
+  if (json_format) {
+    json.end_array();
+    json.key("fold").begin_array();
+    for (const MapPoint& p : boundaries.fold) write_point(p);
+    json.end_array();
+    json.key("stability").begin_array();
+    for (const MapPoint& p : boundaries.stability) write_point(p);
+    json.end_array();
+    json.key("fold_note").string(boundaries.fold_note);
+    json.key("stability_note").string(boundaries.stability_note);
+    json.end_object();
+    out->write(json.take());
+  } else {
+    for (const MapPoint& p : boundaries.fold) write_point(p);
+    for (const MapPoint& p : boundaries.stability) write_point(p);
+    out->write(csv.take());
+  }
+  const bool interrupted = interrupt_flag().load();
+  if (shard.sharded) out->write(shard_last_line(shard, interrupted, !boundaries.complete || bad_rows > 0));
+  out->commit();
+
+  std::string summary = "cornering map: ";
+  if (shard.sharded) summary += "shard " + args.shard + ": ";
+  summary += to_string(grid.plane);
+  summary += " " + std::to_string(grid.first.size()) + " x " + std::to_string(lines) + " nodes, " +
+             std::to_string(solved) + " with a steady state, " + std::to_string(empty) + " without";
+  if (last_slice && !args.no_curves) {
+    summary += "; limit curve " + std::to_string(boundaries.fold.size()) + " points, stability curve " +
+               std::to_string(boundaries.stability.size()) + " points";
+  }
+  summary += "; " + format_duration(progress.elapsed());
+  std::cerr << summary << "\n";
+  if (last_slice && !args.no_curves && !args.quiet) {
+    std::cerr << "  limit: " << boundaries.fold_note << "\n  stability: " << boundaries.stability_note << "\n";
+  }
+  if (bad_rows > 0) std::cerr << "cornering map: " << bad_rows << " rows held a value that is not finite; not written\n";
+  if (interrupted) {
+    std::cerr << "cornering map: interrupted; every line solved so far was written\n";
+    return kInterrupted;
+  }
+  if (!args.plot.empty()) {
+    SteadyStateMap m;
+    m.grid = grid;
+    m.nodes = std::move(all_nodes);
+    m.boundaries = std::move(boundaries);
+    try {
+      PlotOptions po;
+      po.cancel = &interrupt_flag();
+      plot_map(model, m, args.plot, po);
+    } catch (const PlotError& e) {
+      std::cerr << "cornering map: --plot " << args.plot << ": " << e.what() << "\n";
+      return e.kind() == PlotError::Kind::bad_input ? kUsageError : kIoError;
+    }
+  }
+  // Nodes without a steady state are part of the answer (the map says where
+  // none exists); a curve cut short by the numerics is not.
+  return boundaries.complete && bad_rows == 0 ? kOk : kNoSteadyState;
+}
+
+}  // namespace
+
+Command add_map(CLI::App& app) {
+  auto args = std::make_shared<MapArgs>();
+  CLI::App* sub = app.add_subcommand(
+      "map", "Every steady state over two inputs: the MAP over (steer, speed), or the handling surface over (ay, speed) "
+             "or (ay, radius), with the limit and stability curves (CSV)");
+  sub->add_option("--steer-deg", args->steer_deg, "Steer angles [deg]: A:B:N (N values from A to B) or a list")
+      ->delimiter(',')
+      ->type_name("A:B:N");
+  sub->add_option("--speed", args->speed, "Speeds [m/s]: one grid line each; A:B:N or a list")
+      ->delimiter(',')
+      ->type_name("A:B:N");
+  sub->add_option("--radius", args->radius, "Turning radii [m]: A:B:N or a list")->delimiter(',')->type_name("A:B:N");
+  sub->add_option("--ay", args->ay, "Lateral accelerations [m/s^2]: A:B:N or a list")->delimiter(',')->type_name("A:B:N");
+  add_model_options(*sub, args->model);
+  sub->add_option("-o,--output", args->output, "Output file; - for standard output")
+      ->default_str("-")
+      ->type_name("FILE");
+  sub->add_option("--format", args->format,
+                  "csv: one row per node and curve point (kind = node, fold, stability); json: {plane, nodes, fold, "
+                  "stability, fold_note, stability_note}")
+      ->check(CLI::IsMember({"csv", "json"}))
+      ->default_str("csv")
+      ->type_name("FORMAT");
+  sub->add_option("--plot", args->plot,
+                  "Also draw the map into FILE.png or FILE.svg: level curves of rho and beta with the limit and "
+                  "stability curves (steer or radius by speed), or the handling surface with three manoeuvres (ay planes)")
+      ->type_name("FILE");
+  sub->add_flag("--no-curves", args->no_curves, "Nodes only: do not trace the limit and stability curves");
+  sub->add_option("--jobs", args->jobs, "Threads for the grid lines; 0: all cores")
+      ->check(CLI::Range(0, 1024))
+      ->default_str("0")
+      ->type_name("N");
+  sub->add_option("--shard", args->shard,
+                  "Run only the K-th of N balanced slices of the grid lines (the last slice adds the curves), for "
+                  "`cornering merge` (CSV only)")
+      ->type_name("K/N");
+  sub->add_flag("--quiet", args->quiet, "No progress line; the summary line stays");
+  return [sub, args]() -> int {
+    (void)sub;
+    return run_map(*args);
+  };
+}
+
+}  // namespace cornering::cli
