@@ -243,6 +243,30 @@ void BM_Sweep30(benchmark::State& state) {
 }
 BENCHMARK(BM_Sweep30)->Unit(benchmark::kMillisecond);
 
+/// A 100 x 100 MAP of the bundled car over steer 0..6 deg and speed 5..40
+/// m/s on one core (the target: under a second): arg 0 the nodes
+/// (100 grid lines, one continuation each, slopes at every node), arg 1 with
+/// the limit and stability curves too.
+void BM_Map100(benchmark::State& state) {
+  MapOptions o;
+  o.fold_curve = o.stability_curve = state.range(0) == 1;
+  MapBuilder builder(Model(reference_vehicle()), o);
+  MapGrid grid;
+  for (int i = 0; i < 100; ++i) grid.first.push_back(radians_from_degrees(6.0 * i / 99));
+  for (int j = 0; j < 100; ++j) grid.second.push_back(5.0 + 35.0 * j / 99);
+  std::vector<MapPoint> nodes;
+  long solved = 0;
+  for (auto _ : state) {
+    for (std::size_t j = 0; j < grid.second.size(); ++j) {
+      builder.line(grid, j, nodes);
+      for (const MapPoint& p : nodes) solved += p.status == MapStatus::solved;
+    }
+    if (state.range(0) == 1) benchmark::DoNotOptimize(builder.boundaries(grid).fold.size());
+  }
+  state.counters["solved_nodes/run"] = static_cast<double>(solved) / state.iterations();
+}
+BENCHMARK(BM_Map100)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
 /// The 20 m/s curve of other differentials and tyres, beside the locked one
 /// (arg 0, as BM_Curve/0): 1 open; 2 limited-slip with the bundled car's
 /// [limited_slip] (its clutch slips, sticks and slips again: two branches and
