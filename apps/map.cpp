@@ -124,11 +124,16 @@ int run_map(const MapArgs& args) {
                                    (json_format ? "drop --format json" : "drop --plot (draw the merged map)"));
   }
   const bool last_slice = !shard.sharded || shard.index + 1 == shard.count;
+  // A picture keeps every node in memory and no one reads more level curves than this.
+  if (!args.plot.empty() && grid.nodes() > 250'000) {
+    throw Failure(kUsageError, "--plot draws maps of at most 250000 nodes; this grid has " +
+                                   std::to_string(grid.nodes()) + " (write the CSV and draw a coarser grid)");
+  }
 
   MapOptions mo;
   mo.continuation.cancel = &interrupt_flag();
   mo.cancel = &interrupt_flag();
-  mo.fold_curve = mo.stability_curve = !args.no_curves;
+  mo.fold_curve = mo.stability_curve = mo.edge_curve = !args.no_curves;
   const std::size_t lines = shard.end - shard.begin;
   const int jobs = args.jobs;
   std::vector<std::unique_ptr<MapBuilder>> builders(in_flight_limit(jobs) + 1);
@@ -197,13 +202,18 @@ int run_map(const MapArgs& args) {
     json.key("stability").begin_array();
     for (const MapPoint& p : boundaries.stability) write_point(p);
     json.end_array();
+    json.key("edge").begin_array();
+    for (const MapPoint& p : boundaries.edge) write_point(p);
+    json.end_array();
     json.key("fold_note").string(boundaries.fold_note);
     json.key("stability_note").string(boundaries.stability_note);
+    json.key("edge_note").string(boundaries.edge_note);
     json.end_object();
     out->write(json.take());
   } else {
     for (const MapPoint& p : boundaries.fold) write_point(p);
     for (const MapPoint& p : boundaries.stability) write_point(p);
+    for (const MapPoint& p : boundaries.edge) write_point(p);
     out->write(csv.take());
   }
   const bool interrupted = interrupt_flag().load();
@@ -218,11 +228,13 @@ int run_map(const MapArgs& args) {
   if (last_slice && !args.no_curves) {
     summary += "; limit curve " + std::to_string(boundaries.fold.size()) + " points, stability curve " +
                std::to_string(boundaries.stability.size()) + " points";
+    if (grid.plane == MapPlane::steer_speed) summary += ", edge " + std::to_string(boundaries.edge.size()) + " points";
   }
   summary += "; " + format_duration(progress.elapsed());
   std::cerr << summary << "\n";
   if (last_slice && !args.no_curves && !args.quiet) {
     std::cerr << "  limit: " << boundaries.fold_note << "\n  stability: " << boundaries.stability_note << "\n";
+    if (grid.plane == MapPlane::steer_speed) std::cerr << "  edge: " << boundaries.edge_note << "\n";
   }
   if (bad_rows > 0) std::cerr << "cornering map: " << bad_rows << " rows held a value that is not finite; not written\n";
   if (interrupted) {
@@ -268,8 +280,8 @@ Command add_map(CLI::App& app) {
       ->default_str("-")
       ->type_name("FILE");
   sub->add_option("--format", args->format,
-                  "csv: one row per node and curve point (kind = node, fold, stability); json: {plane, nodes, fold, "
-                  "stability, fold_note, stability_note}")
+                  "csv: one row per node and curve point (kind = node, fold, stability, edge); json: {plane, nodes, "
+                  "fold, stability, edge, fold_note, stability_note, edge_note}")
       ->check(CLI::IsMember({"csv", "json"}))
       ->default_str("csv")
       ->type_name("FORMAT");
@@ -277,7 +289,7 @@ Command add_map(CLI::App& app) {
                   "Also draw the map into FILE.png or FILE.svg: level curves of rho and beta with the limit and "
                   "stability curves (steer or radius by speed), or the handling surface with three manoeuvres (ay planes)")
       ->type_name("FILE");
-  sub->add_flag("--no-curves", args->no_curves, "Nodes only: do not trace the limit and stability curves");
+  sub->add_flag("--no-curves", args->no_curves, "Nodes only: do not trace the limit, stability and edge curves");
   sub->add_option("--jobs", args->jobs, "Threads for the grid lines; 0: all cores")
       ->check(CLI::Range(0, 1024))
       ->default_str("0")

@@ -77,7 +77,9 @@ const std::vector<Column<CurvePoint>>& curve_point_columns() {
 const std::vector<Column<MapPoint>>& map_point_columns() {
   using R = MapPoint;
   static const std::vector<Column<R>> columns = {
-      {"kind", "", "node (a grid node), fold (the limit curve: the handling curves fold) or stability (max Re lambda = 0)",
+      {"kind", "",
+       "node (a grid node), fold (the limit curve: the handling curves fold), stability (max Re lambda = 0) or edge "
+       "(the largest steer angle at a speed: the (delta, u) map folds back)",
        ColumnType::text, nullptr, [](const R& p) { return to_string(p.kind); }},
       {"plane", "", "the map's inputs: steer-speed, radius-speed, ay-speed or ay-radius", ColumnType::text, nullptr,
        [](const R& p) { return to_string(p.plane); }},

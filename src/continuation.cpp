@@ -750,7 +750,10 @@ class Driver {
           ++trace.folds;
           if (targets.active()) {
             targets.fail_pending(g,
-                                 "it is beyond the limit of this manoeuvre: the largest steady-state ay is " +
+                                 (targets.component() == N
+                                      ? "it is beyond the limit of this manoeuvre: the largest steady-state ay is "
+                                      : "the principal branch does not reach this steer angle before its limit, "
+                                        "the largest steady-state ay, ") +
                                      format_number(y_fold[N] * g) + " m/s^2 (a fold of the curve)",
                                  "no steady state at ", SolveStatus::beyond_limit);
             ended = Stop{StopReason::reached_ay_end, "stopped at the first fold"};

@@ -63,6 +63,7 @@ std::string_view to_string(MapPointKind k) {
     case MapPointKind::node: return "node";
     case MapPointKind::fold: return "fold";
     case MapPointKind::stability: return "stability";
+    case MapPointKind::edge: return "edge";
   }
   return "?";
 }
@@ -263,8 +264,10 @@ class MapCore {
     return out;
   }
 
-  /// Which curve a codimension-one continuation follows.
-  enum class Test { fold, stability };
+  /// Which curve a codimension-one continuation follows: where dF/dz is
+  /// singular (the limit), where stability changes, or where the Jacobian
+  /// with delta and u held is singular (the edge of the (delta, u) region).
+  enum class Test { fold, stability, edge };
 
   /// One boundary curve through a seed state: both directions from it, cut
   /// at every value of `cuts` (the grid lines' speeds or radii) and at the
@@ -283,7 +286,7 @@ class MapCore {
       return false;
     }
     principal_sign_ = det_sign(J);
-    if (test == Test::fold) init_borders(J);
+    if (test != Test::stability) init_borders(J);
     // The seed is a located fold or stability point: polish it on this
     // system, at its own speed (or radius).
     const double p_seed = line_value(w);
@@ -291,8 +294,8 @@ class MapCore {
           grad = line_gradient(x);
           return line_value(x) - p_seed;
         })) {
-      note = "its seed does not solve the curve's equations";
-      return false;
+      note = "its seed (a point of a handling curve next to it) does not solve the curve's equations: not traced";
+      return true;  // nothing was cut short: this seed gave no curve
     }
     {
       const std::optional<SteadyState> s = state_at(w);
@@ -360,10 +363,19 @@ class MapCore {
     return d > 0.0 ? 1 : (d < 0.0 ? -1 : 0);
   }
 
-  /// The borders b, c of the fold's test function: the left and right
-  /// singular vectors of dF/dz for its smallest singular value.
+  /// The square matrix whose singularity the curve follows: dF/dz at held
+  /// (u, ay) for the limit; at held (delta, u) for the edge (the columns of
+  /// beta, the spins, Mz2 and lambda).
+  Eigen::Matrix<double, N, N> held_jacobian(const Jac& J) const {
+    Eigen::Matrix<double, N, N> A = J.template leftCols<N>();
+    if (test_ == Test::edge) A.col(kDelta) = J.col(kLambda);
+    return A;
+  }
+
+  /// The borders b, c of the test function: the left and right singular
+  /// vectors of held_jacobian for its smallest singular value.
   void init_borders(const Jac& J) {
-    const Eigen::Matrix<double, N, N> Fz = J.template leftCols<N>();
+    const Eigen::Matrix<double, N, N> Fz = held_jacobian(J);
     Eigen::JacobiSVD<Eigen::Matrix<double, N, N>> svd(Fz, Eigen::ComputeFullU | Eigen::ComputeFullV);
     left_ = svd.matrixU().col(N - 1);
     right_ = svd.matrixV().col(N - 1);
@@ -373,7 +385,7 @@ class MapCore {
   /// `update`, the borders move to the null vectors there.
   std::optional<double> bordered(const Jac& J, bool update) {
     Eigen::Matrix<double, N + 1, N + 1> A;
-    A.template topLeftCorner<N, N>() = J.template leftCols<N>();
+    A.template topLeftCorner<N, N>() = held_jacobian(J);
     A.template topRightCorner<N, 1>() = left_;
     A.template bottomLeftCorner<1, N>() = right_.transpose();
     A(N, N) = 0.0;
@@ -397,7 +409,7 @@ class MapCore {
 
   /// tau at w: the test function of the curve followed.
   std::optional<double> tau(const WVec& w) {
-    if (test_ == Test::fold) {
+    if (test_ != Test::stability) {
       Res F;
       Jac J;
       if (!evaluate(w, F, J).ok()) return std::nullopt;
@@ -486,13 +498,8 @@ class MapCore {
     if (auto why = detail::outside_model_range(model_.range(), *s)) return *why;
     if (s->u > model_.range().max_speed) return "u is beyond the model's range";
     if (!(s->ay * seed_ay_sign_ > 0.0)) return "ay reaches 0";
-    if constexpr (Diff::regimes > 1) {
-      if (Diff::switch_function(model_, input_.regime(), engine_.system().unpack(engine_.cached_point()),
-                                engine_.forces()) < 0.0) {
-        return "the clutch of the differential changes state (the curve is not followed across)";
-      }
-    }
-    if (test_ == Test::stability) {
+    if (switch_at(w) < 0.0) return "the clutch of the differential changes state (the curve is not followed across)";
+    if (test_ != Test::fold) {
       Res F;
       Jac J;
       if (evaluate(w, F, J).ok() && det_sign(J) != principal_sign_) return "it meets the limit curve";
@@ -528,6 +535,13 @@ class MapCore {
       if (!ok) {
         ds *= 0.5;
         if (ds < min_step) {
+          // A curve that runs into the switch of a limited-slip clutch ends
+          // there: past it the other law holds, where the curve would be
+          // another one. Anything else is the numerics failing.
+          if (std::abs(switch_at(w)) <= 1e-6) {
+            why = "the clutch of the differential changes state (the curve is not followed across)";
+            return true;
+          }
           why = "the step fell below " + format_number(min_step) + " without a solution";
           return false;
         }
@@ -559,7 +573,7 @@ class MapCore {
         return true;
       }
       points.push_back(wn);
-      if (test_ == Test::fold) {  // the borders follow the null vectors
+      if (test_ != Test::stability) {  // the borders follow the null vectors
         Res F;
         Jac J;
         if (evaluate(wn, F, J).ok()) bordered(J, true);
@@ -572,11 +586,25 @@ class MapCore {
     return false;
   }
 
+  /// The switch function of the differential's regime at w (1 for a
+  /// differential with one law): >= 0 where the regime holds.
+  double switch_at(const WVec& w) {
+    if constexpr (Diff::regimes > 1) {
+      if (!state_at(w)) return 1.0;
+      return Diff::switch_function(model_, input_.regime(), engine_.system().unpack(engine_.cached_point()),
+                                   engine_.forces());
+    }
+    (void)w;
+    return 1.0;
+  }
+
   void push(const WVec& w, int branch, std::vector<MapPoint>& out) {
     const std::optional<SteadyState> s = state_at(w);
     if (!s) return;
     MapPoint p;
-    p.kind = test_ == Test::fold ? MapPointKind::fold : MapPointKind::stability;
+    p.kind = test_ == Test::fold ? MapPointKind::fold
+             : test_ == Test::edge ? MapPointKind::edge
+                                   : MapPointKind::stability;
     p.branch = branch;
     p.plane = plane_;
     p.status = MapStatus::solved;
@@ -668,7 +696,7 @@ void MapBuilder::line(const MapGrid& grid, std::size_t j, std::vector<MapPoint>&
 MapBoundaries MapBuilder::boundaries(const MapGrid& grid) {
   MapBoundaries out;
   const MapOptions& o = impl_->options;
-  if (!o.fold_curve && !o.stability_curve) return out;
+  if (!o.fold_curve && !o.stability_curve && !(o.edge_curve && grid.plane == MapPlane::steer_speed)) return out;
   // Seeds: the first fold, and the changes of stability before it, of a
   // handling curve on some of the grid lines (the first and the last among them).
   const std::size_t lines = grid.second.size();
@@ -680,7 +708,7 @@ MapBoundaries MapBuilder::boundaries(const MapGrid& grid) {
   const bool radius_lines = grid.plane == MapPlane::ay_radius;
   // The side of the map: left turns unless every first input turns right.
   const bool right = std::all_of(grid.first.begin(), grid.first.end(), [](double x) { return x < 0.0; });
-  std::vector<SteadyState> fold_seeds, stability_seeds;
+  std::vector<SteadyState> fold_seeds, stability_seeds, edge_seeds;
   for (std::size_t j : seed_lines) {
     const double held = grid.second[j];
     const Manoeuvre man = radius_lines ? Manoeuvre::constant_radius(held) : Manoeuvre::constant_speed(held);
@@ -690,25 +718,30 @@ MapBoundaries MapBuilder::boundaries(const MapGrid& grid) {
     if (!radius_lines && right) c.ay_end = -1e6;  // a right turn at constant speed; never reached
     CurveTracer tracer(impl_->model, c);
     const Curve curve = tracer.trace(man);
-    for (const CurvePoint& p : curve.points) {
+    for (std::size_t k = 0; k < curve.points.size(); ++k) {
+      const CurvePoint& p = curve.points[k];
       if (p.kind == PointKind::fold) {
         fold_seeds.push_back(p.state);
         break;
       }
       if (p.kind == PointKind::stability) stability_seeds.push_back(p.state);
+      // The steer angle turns back before the fold: the nearer of the two
+      // points around its turn, which the edge's corrector polishes.
+      if (k > 0 && curve.points[k - 1].rates.delta * p.rates.delta < 0.0) {
+        const CurvePoint& q = curve.points[k - 1];
+        edge_seeds.push_back(std::abs(q.rates.delta) < std::abs(p.rates.delta) ? q.state : p.state);
+      }
     }
   }
   std::vector<double> cuts = grid.second;
+  // A seed lies on a curve already traced when that curve's cut at the seed's
+  // grid line is the same state. (An edge seed is a point of its handling
+  // curve next to the edge, within one step of it: hence the loose match.)
   auto covered = [&](const std::vector<MapPoint>& traced, const SteadyState& s) {
     for (const MapPoint& p : traced) {
-      if (std::abs(p.state.u - s.u) <= 1e-9 * s.u && std::abs(p.state.ay - s.ay) <= 1e-6 &&
-          std::abs(p.state.delta - s.delta) <= 1e-6) {
-        return true;
-      }
-      if (radius_lines && std::abs(p.state.rho - s.rho) <= 1e-9 * std::abs(s.rho) &&
-          std::abs(p.state.ay - s.ay) <= 1e-6 && std::abs(p.state.delta - s.delta) <= 1e-6) {
-        return true;
-      }
+      const bool same_line = radius_lines ? std::abs(p.state.rho - s.rho) <= 1e-9 * std::abs(s.rho)
+                                          : std::abs(p.state.u - s.u) <= 1e-9 * s.u;
+      if (same_line && std::abs(p.state.ay - s.ay) <= 0.5 && std::abs(p.state.delta - s.delta) <= 1e-3) return true;
     }
     return false;
   };
@@ -734,6 +767,10 @@ MapBoundaries MapBuilder::boundaries(const MapGrid& grid) {
         if (o.fold_curve) {
           run(Core::Test::fold, fold_seeds, out.fold, out.fold_note,
               "none: no handling curve on the seed lines folds within the model's range");
+        }
+        if (o.edge_curve && grid.plane == MapPlane::steer_speed) {
+          run(Core::Test::edge, edge_seeds, out.edge, out.edge_note,
+              "none: the steer angle rises up to the limit on every seed line");
         }
         if (o.stability_curve && impl_->model.stability() == StabilityCriterion::motion) {
           run(Core::Test::stability, stability_seeds, out.stability, out.stability_note,

@@ -254,7 +254,7 @@ void plot_map(const Model& model, const SteadyStateMap& map, const std::string& 
     gp << "set terminal " << (png ? "pngcairo" : "svg") << " size " << options.width << "," << options.height
        << " enhanced font 'sans,11' background rgb 'white'\n";
     gp << "set output\n";
-    gp << "set grid lc rgb '#e0e0e0'\nset key outside below center horizontal maxrows 3 box font ',9'\n";
+    gp << "set grid lc rgb '#e0e0e0'\nset key outside below center horizontal maxrows 3 box font ',9'\nset bmargin 12\n";
     const char* x_label = plane == MapPlane::steer_speed    ? "steer angle {/Symbol d} [deg]"
                           : plane == MapPlane::radius_speed ? "turning radius R [m]"
                                                             : "lateral acceleration a_y [m/s^2]";
@@ -280,8 +280,10 @@ void plot_map(const Model& model, const SteadyStateMap& map, const std::string& 
                   "H", 12, "#2166ac", "", "level curves of {/Symbol d} - l{/Symbol r}", "deg", tag);
     }
     draw_curve(gp, plots, map.boundaries.fold, "fold", "lw 3 lc rgb 'black'", surface ? "limit: the handling curves fold (largest a_y)"
-                       : "limit of the constant-speed curves (largest a_y); the map folds back over itself past it",
+                       : "limit: the handling curves fold (largest a_y)",
                x_scale);
+    draw_curve(gp, plots, map.boundaries.edge, "edge", "lw 3 lc rgb '#4d4d4d'",
+               "edge: the largest steer angle at each speed (the map folds back)", x_scale);
     draw_curve(gp, plots, map.boundaries.stability, "stab", "lw 2.5 dt 4 lc rgb '#c51b7d'",
                "stability lost (max Re {/Symbol l} = 0) on the principal branch", x_scale);
     if (surface) draw_manoeuvres(gp, plots, model, map);

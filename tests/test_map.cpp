@@ -132,6 +132,37 @@ TEST_CASE("map: the limit curve agrees with the folds of the constant-speed curv
   }
 }
 
+TEST_CASE("map: the edge of the (delta, u) region is the largest steer angle of each constant-speed curve", "[map]") {
+  const Model model(reference_vehicle());
+  MapGrid g = steer_speed_grid();
+  MapBuilder builder(model);
+  const MapBoundaries b = builder.boundaries(g);
+  INFO(b.edge_note);
+  REQUIRE(!b.edge.empty());
+  CurveTracer tracer(model);
+  int checked = 0;
+  for (const MapPoint& e : b.edge) {
+    CHECK(e.kind == MapPointKind::edge);
+    const double u = e.second;
+    if (std::none_of(g.second.begin(), g.second.end(), [&](double x) { return std::abs(x - u) <= 1e-12 * u; })) continue;
+    INFO("u = " << u);
+    // On the constant-speed curve at the edge's ay, the steer angle is stationary ...
+    std::vector<CurvePoint> points;
+    const std::vector<SolveResult> r = tracer.solve_on_branch(Manoeuvre::constant_speed(u), {e.state.ay}, &points);
+    REQUIRE(r[0].summary.converged());
+    CHECK(std::abs(r[0].state.delta - e.state.delta) <= 1e-9);
+    CHECK(std::abs(points[0].rates.delta) <= 1e-7);
+    // ... and largest: no point of the curve before its fold steers more.
+    const Curve curve = tracer.trace(Manoeuvre::constant_speed(u));
+    for (const CurvePoint& p : curve.points) {
+      if (p.kind == PointKind::fold) break;
+      CHECK(p.state.delta <= e.state.delta + 1e-12);
+    }
+    ++checked;
+  }
+  CHECK(checked >= 3);  // 25, 32.5 and 40 m/s at least: below about 15 m/s the angle rises up to the limit
+}
+
 TEST_CASE("map: the handling surface's slopes are the understeer gradients of the three manoeuvres", "[map]") {
   const Model model(reference_vehicle());
   MapBuilder builder(model);

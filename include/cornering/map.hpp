@@ -79,8 +79,12 @@ enum class MapPointKind {
   node,       ///< a node of the grid
   fold,       ///< a point of the limit curve: the handling curves fold there (largest ay)
   stability,  ///< a point of the curve where stability is lost (max Re lambda = 0)
+  /// (steer-speed plane) a point of the edge of the region: the largest steer
+  /// angle of the principal branch at a speed, where the map over (delta, u)
+  /// folds back over itself (d delta = 0 along the constant-speed curve)
+  edge,
 };
-/// "node", "fold", "stability"
+/// "node", "fold", "stability", "edge"
 std::string_view to_string(MapPointKind k);
 
 /// One row of a map: a node, or a point of a boundary curve.
@@ -102,6 +106,7 @@ struct MapOptions {
   ContinuationOptions continuation;  ///< for the grid lines (and the solver)
   bool fold_curve = true;            ///< trace the limit curve
   bool stability_curve = true;       ///< trace the curve where stability is lost
+  bool edge_curve = true;            ///< trace the edge of the region (steer-speed plane only)
   /// Largest step of a boundary curve, in the scaled unknowns (angles in
   /// rad, ay / g, u / 10 m/s).
   double curve_max_step = 0.02;
@@ -118,8 +123,10 @@ struct MapOptions {
 struct MapBoundaries {
   std::vector<MapPoint> fold;       ///< in curve order, branch by branch
   std::vector<MapPoint> stability;  ///< likewise
+  std::vector<MapPoint> edge;       ///< likewise (steer-speed plane only)
   std::string fold_note;            ///< one line for a person: the extent, or why there is none
   std::string stability_note;
+  std::string edge_note;
   bool complete = true;             ///< false when a curve was cut short by the numerics
 };
 
@@ -140,7 +147,7 @@ class MapBuilder {
 
   /// The nodes of grid line j (grid.second[j]), into `nodes` (replaced).
   void line(const MapGrid& grid, std::size_t j, std::vector<MapPoint>& nodes);
-  /// The limit and stability curves over the range of the grid lines
+  /// The limit, stability and edge curves over the range of the grid lines
   /// (speeds, or radii), each cut exactly at every grid line and at its ends.
   MapBoundaries boundaries(const MapGrid& grid);
   /// Everything: every line, then the boundaries.
