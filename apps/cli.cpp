@@ -221,19 +221,37 @@ std::vector<Manoeuvre> manoeuvres(const ManoeuvreArgs& args, const ModelRange& r
   return out;
 }
 
+double list_number(const std::string& item, const std::string& text, const char* expected) {
+  std::size_t used = 0;
+  double x = 0.0;
+  try {
+    x = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != text.size() || !std::isfinite(x)) {
+    throw std::invalid_argument(printable_line(item) + ": expected " + expected);
+  }
+  return x;
+}
+
+void check_outputs(const ModelArgs& model, const std::string& output, const std::string& plot) {
+  std::vector<NamedFile> outputs = {{"-o", output}};
+  if (!plot.empty()) outputs.push_back({"--plot", plot});
+  check_distinct_files(model_inputs(model), outputs);
+  check_output_path_or_fail(output);
+  if (!plot.empty()) {
+    try {
+      check_plot_output(plot);
+    } catch (const PlotError& e) {
+      throw Failure(e.kind() == PlotError::Kind::bad_input ? kUsageError : kIoError, e.what());
+    }
+  }
+}
+
 std::vector<double> expand_value_list(const std::vector<std::string>& items, double scale, std::size_t max_values) {
   auto number = [](const std::string& item, const std::string& text) {
-    std::size_t used = 0;
-    double x = 0.0;
-    try {
-      x = std::stod(text, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used == 0 || used != text.size() || !std::isfinite(x)) {
-      throw std::invalid_argument(printable_line(item) + ": expected a number or START:STOP:STEP");
-    }
-    return x;
+    return list_number(item, text, "a number or START:STOP:STEP");
   };
   std::vector<double> values;
   for (const std::string& item : items) {

@@ -84,6 +84,15 @@ std::vector<Manoeuvre> manoeuvres(const ManoeuvreArgs& args, const ModelRange& r
 /// item that is neither, a step <= 0, STOP < START, or more than `max_values`.
 std::vector<double> expand_value_list(const std::vector<std::string>& items, double scale, std::size_t max_values);
 
+/// `text` (part of the list item `item`) as a finite number; throws
+/// std::invalid_argument ("ITEM: expected <expected>") otherwise.
+double list_number(const std::string& item, const std::string& text, const char* expected);
+
+/// Before any work: the output `-o` and the picture `--plot` (when given) are
+/// distinct from the inputs and each other, and can be written (kUsageError
+/// for a bad picture name, kIoError for an unwritable place).
+void check_outputs(const ModelArgs& model, const std::string& output, const std::string& plot);
+
 /// Writes a finished output, mapping I/O failures to kIoError.
 void write(const std::string& path, const std::string& text);
 

@@ -33,17 +33,11 @@ struct MapArgs {
 std::vector<double> grid_values(const std::vector<std::string>& items, const char* option, double scale) {
   std::vector<double> values;
   auto number = [&](const std::string& text, const std::string& item) {
-    std::size_t used = 0;
-    double x = 0.0;
     try {
-      x = std::stod(text, &used);
-    } catch (const std::exception&) {
-      used = 0;
+      return list_number(item, text, "a number or A:B:N");
+    } catch (const std::invalid_argument& e) {
+      throw Failure(kUsageError, std::string(option) + " " + e.what());
     }
-    if (used == 0 || used != text.size() || !std::isfinite(x)) {
-      throw Failure(kUsageError, std::string(option) + " " + item + ": expected a number or A:B:N");
-    }
-    return x;
   };
   for (const std::string& item : items) {
     const std::size_t c1 = item.find(':');
@@ -53,14 +47,16 @@ std::vector<double> grid_values(const std::vector<std::string>& items, const cha
     }
     const std::size_t c2 = item.find(':', c1 + 1);
     if (c2 == std::string::npos || item.find(':', c2 + 1) != std::string::npos) {
-      throw Failure(kUsageError, std::string(option) + " " + item + ": expected A:B:N (N values from A to B)");
+      throw Failure(kUsageError, std::string(option) + " " + printable_line(item) + ": expected A:B:N (N values from A to B)");
     }
     const double a = number(item.substr(0, c1), item), b = number(item.substr(c1 + 1, c2 - c1 - 1), item);
     const double n = number(item.substr(c2 + 1), item);
     if (!(n >= 1 && n <= 100000 && n == std::floor(n))) {
-      throw Failure(kUsageError, std::string(option) + " " + item + ": N must be a whole number from 1 to 100000");
+      throw Failure(kUsageError, std::string(option) + " " + printable_line(item) + ": N must be a whole number from 1 to 100000");
     }
-    if (n == 1 && a != b) throw Failure(kUsageError, std::string(option) + " " + item + ": one value needs A = B");
+    if (n == 1 && a != b) {
+      throw Failure(kUsageError, std::string(option) + " " + printable_line(item) + ": one value needs A = B");
+    }
     const int count = static_cast<int>(n);
     for (int k = 0; k < count; ++k) values.push_back((count == 1 ? a : a + (b - a) * k / (count - 1)) * scale);
   }
@@ -103,17 +99,7 @@ int run_map(const MapArgs& args) {
   if (const std::string why = grid.invalid_reason(options.range); !why.empty()) {
     throw Failure(kUsageError, "map: " + why);
   }
-  std::vector<NamedFile> outputs = {{"-o", args.output}};
-  if (!args.plot.empty()) outputs.push_back({"--plot", args.plot});
-  check_distinct_files(model_inputs(args.model), outputs);
-  check_output_path_or_fail(args.output);
-  if (!args.plot.empty()) {
-    try {
-      check_plot_output(args.plot);
-    } catch (const PlotError& e) {
-      throw Failure(kUsageError, "--plot " + args.plot + ": " + e.what());
-    }
-  }
+  check_outputs(args.model, args.output, args.plot);
   const Vehicle vehicle = load_vehicle(args.model);
   const Model model(vehicle, options);
   const bool json_format = args.format == "json";

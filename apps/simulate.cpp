@@ -108,17 +108,7 @@ int run_simulate(const SimulateArgs& args) {
   const std::string why = o.invalid_reason();
   if (!why.empty()) throw Failure(kUsageError, why);
 
-  std::vector<NamedFile> outputs = {{"-o", args.output}};
-  if (!args.plot.empty()) outputs.push_back({"--plot", args.plot});
-  check_distinct_files(model_inputs(args.model), outputs);
-  check_output_path_or_fail(args.output);
-  if (!args.plot.empty()) {
-    try {
-      check_plot_output(args.plot);
-    } catch (const PlotError& e) {
-      throw Failure(e.kind() == PlotError::Kind::bad_input ? kUsageError : kIoError, e.what());
-    }
-  }
+  check_outputs(args.model, args.output, args.plot);
   const Model model(load_vehicle(args.model), model_options(args.model));
   const SimulationResult run = simulate(model, o);
 
