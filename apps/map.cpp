@@ -224,7 +224,9 @@ int run_map(const MapArgs& args) {
   }
   if (bad_rows > 0) std::cerr << "cornering map: " << bad_rows << " rows held a value that is not finite; not written\n";
   if (interrupted) {
-    std::cerr << "cornering map: interrupted; every line solved so far was written\n";
+    std::cerr << "cornering map: interrupted; every line solved so far was written";
+    if (skipped > 0) std::cerr << " (" << skipped.load() << " of " << lines << " lines not started)";
+    std::cerr << "\n";
     return kInterrupted;
   }
   if (!args.plot.empty()) {
@@ -237,8 +239,10 @@ int run_map(const MapArgs& args) {
       po.cancel = &interrupt_flag();
       plot_map(model, m, args.plot, po);
     } catch (const PlotError& e) {
-      std::cerr << "cornering map: --plot " << args.plot << ": " << e.what() << "\n";
-      return e.kind() == PlotError::Kind::bad_input ? kUsageError : kIoError;
+      const ExitCode code = e.kind() == PlotError::Kind::bad_input    ? kUsageError
+                            : e.kind() == PlotError::Kind::interrupted ? kInterrupted
+                                                                       : kIoError;
+      throw Failure(code, "--plot " + printable_line(args.plot) + ": " + e.what());
     }
   }
   // Nodes without a steady state are part of the answer (the map says where

@@ -259,9 +259,32 @@ class TargetObserver {
     auto& core = trace.core;
     const int c = component_;
     if (c != N) dir = component_dir_;
+    const Vec* end = &yb;  // the step, or its part up to where the steer angle peaks
+    double s_end = sb;
+    bool peak_checked = false;
     while (next_ < targets_->size()) {
       const Target& tg = (*targets_)[next_];
-      if ((tg.value - yb[c]) * dir > 0.0) break;
+      if ((tg.value - (*end)[c]) * dir > 0.0) {
+        // A steer angle may peak inside the step and fall back below the
+        // target by its end: the target then lies before the peak.
+        if (c == N || peak_checked || ta[c] * dir <= 0.0) break;
+        peak_checked = true;
+        const Vec t_end = core.tangent_at(yb, ta);
+        if (t_end[c] * dir >= 0.0) break;
+        Vec t_peak;
+        const bool located = core.illinois(
+            ta[c], sb, t_end[c],
+            [&](double s, Vec& p) -> std::optional<double> {
+              if (!core.point_at(ya, ta, s, p) || !core.tangent(ta, t_peak)) return std::nullopt;
+              return t_peak[c];
+            },
+            [&](double, double f, double sa, double s1) { return std::abs(f) < 1e-12 || std::abs(s1 - sa) < 1e-13; },
+            true, 100, peak_);
+        if (!located || (tg.value - peak_[c]) * dir > 0.0) break;
+        end = &peak_;
+        s_end = ta.dot(peak_ - ya);
+        continue;
+      }
       Vec y;
       SolveResult& answer = (*answers_)[tg.index];
       if ((tg.value - ya[c]) * dir <= 0.0) {  // at the start point itself
@@ -269,10 +292,12 @@ class TargetObserver {
         const bool solved = c == N ? core.solve_at(y, tg.value, core.options().solver.max_iterations)
                                    : core.corrector(y, Vec::Unit(c), tg.value, core.options().solver.max_iterations);
         if (!solved) y = ya;
-      } else if (!core.intercept(ya, ta, yb, sb, c, tg.value, y)) {
+      } else if (!core.intercept(ya, ta, *end, s_end, c, tg.value, y)) {
         answer.summary.status = SolveStatus::not_converged;
-        answer.summary.message = detail::failure_message(core.last(), (c == N ? tg.value : y[N]) * core.g(),
-                                                         core.options().solver.residual_tolerance);
+        answer.summary.message =
+            c == N ? detail::failure_message(core.last(), tg.value * core.g(), core.options().solver.residual_tolerance)
+                   : "at " + describe(tg.value, core.g()) + ": " +
+                         detail::failure_reason(core.last(), core.options().solver.residual_tolerance);
         ++next_;
         continue;
       }
@@ -317,6 +342,7 @@ class TargetObserver {
   int component_;
   double component_dir_;
   std::size_t next_ = 0;
+  Vec peak_;  ///< where the steer angle peaks inside a step
 };
 
 /// The end ay of the curve (ContinuationOptions::ay_end), met while ay rises.

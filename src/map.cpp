@@ -572,7 +572,7 @@ class MapCore {
         why = out;
         return true;
       }
-      points.push_back(wn);
+      if (!std::binary_search(sorted.begin(), sorted.end(), pb)) points.push_back(wn);  // (else it is the cut)
       if (test_ != Test::stability) {  // the borders follow the null vectors
         Res F;
         Jac J;
@@ -717,7 +717,15 @@ MapBoundaries MapBuilder::boundaries(const MapGrid& grid) {
     c.ay_end.reset();
     if (!radius_lines && right) c.ay_end = -1e6;  // a right turn at constant speed; never reached
     CurveTracer tracer(impl_->model, c);
-    const Curve curve = tracer.trace(man);
+    Curve curve = tracer.trace(man);
+    // Over (delta, u) the branch that steers the grid's way: above the
+    // critical speed of an oversteering car delta and ay have opposite signs.
+    if (grid.plane == MapPlane::steer_speed && curve.points.size() > 1 &&
+        curve.points[1].state.delta * (right ? -1.0 : 1.0) < 0.0) {
+      c.ay_end = right ? std::optional<double>() : std::optional<double>(-1e6);
+      CurveTracer other(impl_->model, c);
+      curve = other.trace(man);
+    }
     for (std::size_t k = 0; k < curve.points.size(); ++k) {
       const CurvePoint& p = curve.points[k];
       if (p.kind == PointKind::fold) {

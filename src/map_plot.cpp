@@ -60,22 +60,25 @@ void level_segments(const Field& F, double c, std::ostringstream& out, double& l
   }
 }
 
-/// About `n` round levels spanning [lo, hi].
+/// About `n` round levels spanning [lo, hi] (none when the span is only
+/// rounding: a field of one value has no level curves).
 std::vector<double> nice_levels(double lo, double hi, int n) {
   std::vector<double> levels;
-  if (!(hi > lo)) return levels;
+  if (!(std::isfinite(lo) && std::isfinite(hi)) || !(hi - lo > 1e-9 * std::max(std::abs(lo), std::abs(hi)))) return levels;
   const double raw = (hi - lo) / n;
   const double p = std::pow(10.0, std::floor(std::log10(raw)));
-  double step = p;
+  double step = 10.0 * p;
   for (double m : {1.0, 2.0, 2.5, 5.0, 10.0}) {
     if (m * p >= raw) {
       step = m * p;
       break;
     }
   }
-  for (double v = std::ceil(lo / step) * step; v < hi; v += step) {
-    if (std::abs(v) < 1e-9 * step) v = 0.0;
-    levels.push_back(v);
+  // Whole multiples of the step, at most 4 n of them.
+  const double first = std::ceil(lo / step), last = std::floor(hi / step);
+  for (double k = first; k <= last && levels.size() < static_cast<std::size_t>(4 * n); k += 1.0) {
+    const double v = k * step;
+    if (v > lo && v < hi) levels.push_back(std::abs(v) < 1e-9 * step ? 0.0 : v);
   }
   return levels;
 }
@@ -124,7 +127,7 @@ void draw_levels(std::ostringstream& gp, std::ostringstream& plots, const Field&
     level_segments(F, c, data, lx, ly);
     if (data.str().size() == before) continue;
     any = true;
-    if (std::isfinite(lx)) {
+    if (std::isfinite(lx) && std::isfinite(ly)) {
       gp << "set label " << ++tag << " " << gnuplot_quote(number(c)) << " at " << lx << "," << ly
          << " front font ',8' tc rgb '" << colour << "'\n";
     }
@@ -149,6 +152,7 @@ void draw_cells(std::ostringstream& gp, std::ostringstream& plots, const SteadyS
   for (const MapPoint& p : map.nodes) {
     if (p.i < 0 || p.j < 0) continue;
     const std::size_t i = static_cast<std::size_t>(p.i), j = static_cast<std::size_t>(p.j);
+    if (i >= gx.size() || j >= gy.size()) continue;
     const double x = gx[i] * x_scale, y = gy[j], dx = half(gx, i) * std::abs(x_scale), dy = half(gy, j);
     std::ostringstream& to = p.status != MapStatus::solved ? none : unstable;
     if (p.status == MapStatus::solved && p.state.stable) continue;
@@ -176,7 +180,7 @@ void draw_curve(std::ostringstream& gp, std::ostringstream& plots, const std::ve
   for (const MapPoint& p : points) {
     if (p.branch != branch) data << "\n";
     branch = p.branch;
-    data << p.first * x_scale << ' ' << p.second << '\n';
+    if (std::isfinite(p.first) && std::isfinite(p.second)) data << p.first * x_scale << ' ' << p.second << '\n';
   }
   gp << "$" << name << " << EOD\n" << data.str() << "EOD\n";
   plots << (plots.tellp() > 0 ? ", " : "") << "$" << name << " using 1:2 with lines " << style << " title "
@@ -193,7 +197,8 @@ void draw_manoeuvres(std::ostringstream& gp, std::ostringstream& plots, const Mo
   const double sx = std::max(1e-9, std::abs(map.grid.first.back() - map.grid.first.front()));
   const double sy = std::max(1e-9, std::abs(map.grid.second.back() - map.grid.second.front()));
   for (const MapPoint& p : map.nodes) {
-    if (p.status != MapStatus::solved) continue;
+    // (A state at ay = 0 has no radius and a steer angle of 0: no manoeuvre through it.)
+    if (p.status != MapStatus::solved || !(std::abs(p.state.ay) > 0.0) || !std::isfinite(1.0 / p.state.rho)) continue;
     const double d = std::hypot((p.first - cx) / sx, (p.second - cy) / sy);
     if (d < best) {
       best = d;
@@ -219,7 +224,8 @@ void draw_manoeuvres(std::ostringstream& gp, std::ostringstream& plots, const Mo
     std::ostringstream data;
     data.precision(10);
     for (const CurvePoint& p : curve.points) {
-      data << p.state.ay << ' ' << (radius_plane ? 1.0 / p.state.rho : p.state.u) << '\n';
+      const double y = radius_plane ? 1.0 / p.state.rho : p.state.u;
+      if (std::isfinite(y)) data << p.state.ay << ' ' << y << '\n';
       if (p.kind == PointKind::fold) break;
     }
     const std::string held = c.m.kind == ManoeuvreKind::constant_steer
@@ -239,6 +245,9 @@ void plot_map(const Model& model, const SteadyStateMap& map, const std::string& 
   check_plot_output(output);
   if (map.grid.first.size() < 2 || map.grid.second.size() < 2) {
     throw PlotError(PlotError::Kind::bad_input, "a map picture needs at least 2 x 2 nodes");
+  }
+  if (map.grid.first.front() == map.grid.first.back() || map.grid.second.front() == map.grid.second.back()) {
+    throw PlotError(PlotError::Kind::bad_input, "a map picture needs inputs that span a range (first and last differ)");
   }
   if (std::none_of(map.nodes.begin(), map.nodes.end(), [](const MapPoint& p) { return p.status == MapStatus::solved; })) {
     throw PlotError(PlotError::Kind::bad_input, "no node of the map has a steady state: nothing to draw");

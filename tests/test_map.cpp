@@ -160,7 +160,20 @@ TEST_CASE("map: the edge of the (delta, u) region is the largest steer angle of 
     }
     ++checked;
   }
-  CHECK(checked >= 3);  // 25, 32.5 and 40 m/s at least: below about 15 m/s the angle rises up to the limit
+  CHECK(checked == 5);
+  // Just below the edge a node has its steady state, just above it none,
+  // however the continuation's steps fall around the peak of the steer angle.
+  for (const MapPoint& e : b.edge) {
+    if (e.second != 40.0 && e.second != 25.0) continue;
+    MapGrid near;
+    near.first = {e.state.delta - 1e-6, e.state.delta + 1e-6};
+    near.second = {e.second};
+    std::vector<MapPoint> nodes;
+    builder.line(near, 0, nodes);
+    INFO("u = " << e.second << ", edge delta = " << e.state.delta);
+    CHECK(nodes[0].status == MapStatus::solved);
+    CHECK(nodes[1].status == MapStatus::beyond_limit);
+  }
 }
 
 TEST_CASE("map: the handling surface's slopes are the understeer gradients of the three manoeuvres", "[map]") {
@@ -292,6 +305,17 @@ TEST_CASE("cornering map: CSV rows, the same nodes for --jobs 1 and 2, shards th
   CHECK(json.exit_code == 0);
   CHECK(json.out.find("\"plane\": \"steer-speed\"") != std::string::npos);
   CHECK(json.out.find("{\"kind\":\"fold\"") != std::string::npos);
+  // Pictures: the MAP and the handling surface; a field of one value (one
+  // radius twice) draws without level curves instead of never finishing.
+  REQUIRE(run({"--plot", dir.file("map.svg"), "-o", dir.file("p.csv")}).exit_code == 0);
+  CHECK(test::read_file(dir.file("map.svg")).find("</svg>") != std::string::npos);
+  const test::CliResult surface = test::run_cli({"map", "--ay", "0:8:9", "--radius", "50:200:4", "--quiet", "--plot",
+                                                 dir.file("surface.svg"), "-o", dir.file("q.csv")});
+  CHECK(surface.exit_code == 0);
+  CHECK(test::read_file(dir.file("surface.svg")).find("constant steer") != std::string::npos);
+  CHECK(test::run_cli({"map", "--radius", "10,1000", "--speed", "30,40", "--quiet", "--plot", dir.file("one.svg"),
+                       "-o", dir.file("r.csv")})
+            .exit_code == 0);
   // Usage errors name the option.
   const test::CliResult one = test::run_cli({"map", "--steer-deg", "0:5:6", "-o", dir.file("x.csv")});
   CHECK(one.exit_code == 2);
