@@ -179,6 +179,7 @@ class MapCore {
   WVec point_of(const SteadyState& s) {
     detail::Kinematics<double> k{s.u * s.u, s.ay, s.beta, s.rho, s.delta, s.xi21, s.xi22, s.Mz2};
     const WVec w = input_.pack(k);
+    if constexpr (Diff::regimes == 1) return w;  // one law: nothing to choose
     int best = Diff::start_regime(model_);
     double best_norm = INFINITY;
     for (int r = 0; r < Diff::regimes; ++r) {

@@ -42,6 +42,18 @@ struct Axis {
   bool enhanced = true;     ///< the label is enhanced text of ours (M_{z2}); else drawn as it is
 };
 
+/// An empty table drawing y against x.
+CurveTable table_with_axes(const Axis& x, const Axis& y) {
+  CurveTable table;
+  table.x_column = x.column;
+  table.y_column = y.column;
+  table.x_label = x.label;
+  table.y_label = y.label;
+  table.x_enhanced = x.enhanced;
+  table.y_enhanced = y.enhanced;
+  return table;
+}
+
 bool ends_with(const std::string& s, const std::string& tail) {
   return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
 }
@@ -485,14 +497,8 @@ CurveTable read_metrics_table(const std::vector<std::string>& header, CsvRows ro
               "\"; --y names a metric such as ay_limit, ay_stability_loss or understeer_gradient_0_deg_per_g");
   }
   const int c_man = column("manoeuvre"), c_held = column("held");
-  CurveTable table;
+  CurveTable table = table_with_axes(x, y);
   table.metrics = true;
-  table.x_column = x.column;
-  table.y_column = y.column;
-  table.x_label = x.label;
-  table.y_label = y.label;
-  table.x_enhanced = x.enhanced;
-  table.y_enhanced = y.enhanced;
   std::map<std::string, std::size_t> index_of;  // manoeuvre, held and the other keys -> series
   std::vector<std::string> f;
   while (rows.next(f)) {
@@ -557,13 +563,7 @@ CurveTable read_curve_table(std::string_view text, const std::string& y_option, 
     return read_metrics_table(header, rows, y_option, x_option);
   }
   const Axis y = axis_of(y_option), x = axis_of(x_option);
-  CurveTable table;
-  table.x_column = x.column;
-  table.y_column = y.column;
-  table.x_label = x.label;
-  table.y_label = y.label;
-  table.x_enhanced = x.enhanced;
-  table.y_enhanced = y.enhanced;
+  CurveTable table = table_with_axes(x, y);
   const int c_curve = column("curve"), c_x = column(x.column), c_y = column(y.column);
   for (const auto& [index, name] : {std::pair<int, std::string>{c_curve, "curve"}, {c_x, x.column}, {c_y, y.column}}) {
     if (index < 0) {
