@@ -19,7 +19,8 @@ add_library(cornering_cli_lib STATIC
   tyre.cpp
   vehicle.cpp
   merge.cpp
-  map.cpp)
+  map.cpp
+  ymd.cpp)
 target_include_directories(cornering_cli_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(cornering_cli_lib PUBLIC cornering::cornering cornering::io CLI11::CLI11)
 target_compile_options(cornering_cli_lib PRIVATE -Wall -Wextra -Wpedantic)

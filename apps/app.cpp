@@ -2,7 +2,7 @@
 
 namespace cornering::cli {
 
-const char* command_list() { return "solve, sweep, metrics, map, simulate, paper, plot, coeffs, tyre, vehicle, merge"; }
+const char* command_list() { return "solve, sweep, metrics, map, ymd, simulate, paper, plot, coeffs, tyre, vehicle, merge"; }
 
 std::map<std::string, Command> build_app(CLI::App& app) {
   app.description("cornering " + std::string(cornering::version()) +
@@ -23,6 +23,7 @@ std::map<std::string, Command> build_app(CLI::App& app) {
   commands["vehicle"] = add_vehicle(app);
   commands["merge"] = add_merge(app);
   commands["map"] = add_map(app);
+  commands["ymd"] = add_ymd(app);
   return commands;
 }
 

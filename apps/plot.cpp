@@ -110,9 +110,11 @@ void parse_range(const std::string& option, const std::string& text, std::option
 
 Command add_plot(CLI::App& app) {
   auto args = std::make_shared<PlotArgs>();
-  CLI::App* sub = app.add_subcommand("plot", "Draw the curves of a sweep or paper CSV (gnuplot): PNG or SVG");
+  CLI::App* sub = app.add_subcommand(
+      "plot", "Draw the curves of a sweep or paper CSV, or yaw moment diagrams of `cornering ymd` (gnuplot): PNG or SVG");
   sub->add_option("curves", args->inputs,
-                  "CSV written by `cornering sweep` or `cornering paper`; several files draw into one picture")
+                  "CSV written by `cornering sweep` or `cornering paper` (several files draw into one picture), or by "
+                  "`cornering ymd` (several files side by side)")
       ->required()
       ->type_name("CURVES.csv ...");
   sub->add_option("-o,--output", args->output, "Picture to write: FILE.png or FILE.svg")->required()->type_name("FILE");
@@ -154,8 +156,34 @@ Command add_plot(CLI::App& app) {
     o.title = args->title;
     if (!args->xrange.empty()) parse_range("--xrange", args->xrange, o.x_min, o.x_max);
     if (!args->yrange.empty()) parse_range("--yrange", args->yrange, o.y_min, o.y_max);
+    // Yaw moment diagrams (`cornering ymd`): side by side, one panel per file.
+    const std::string first = read_plot_input(args->inputs[0]);
+    if (is_ymd_csv(first)) {
+      std::vector<YmdPanel> panels;
+      for (std::size_t i = 0; i < args->inputs.size(); ++i) {
+        const std::string& in = args->inputs[i];
+        try {
+          const std::string text = i == 0 ? first : read_plot_input(in);
+          if (!is_ymd_csv(text)) throw PlotError(PlotError::Kind::bad_input, "is not a yaw moment diagram like the first file");
+          panels.push_back(read_ymd_panel(text, args->labels.empty() ? "" : args->labels[i]));
+        } catch (const PlotError& e) {
+          throw Failure(kUsageError, printable_line(in) + ": " + e.what());
+        }
+      }
+      if (args->inputs.size() > 1 && o.title.empty()) o.title = "Yaw moment diagrams";
+      try {
+        o.cancel = &interrupt_flag();
+        plot_ymd_panels(panels, args->output, o);
+      } catch (const PlotError& e) {
+        throw Failure(e.kind() == PlotError::Kind::bad_input     ? kUsageError
+                      : e.kind() == PlotError::Kind::interrupted ? kInterrupted
+                                                                 : kIoError,
+                      e.what());
+      }
+      return kOk;
+    }
     if (args->inputs.size() == 1 && args->labels.empty()) {
-      plot_or_fail(read_plot_input(args->inputs[0]), args->output, o);
+      plot_or_fail(first, args->output, o);
       return kOk;
     }
     CurveTable table;

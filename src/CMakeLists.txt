@@ -41,6 +41,11 @@ add_library(cornering
   vehicle/bundled.cpp
   vehicle/model.cpp
   vehicle/vehicle_file.cpp
+  ymd/ymd.cpp
+  ymd/ymd_custom.cpp
+  ymd/ymd_limited_slip.cpp
+  ymd/ymd_locked.cpp
+  ymd/ymd_open.cpp
   ${reference_cpp})
 add_library(cornering::cornering ALIAS cornering)
 target_include_directories(cornering
@@ -75,7 +80,8 @@ add_library(cornering_io
   plot/gnuplot.cpp
   plot/map_plot.cpp
   plot/read_csv.cpp
-  plot/script.cpp)
+  plot/script.cpp
+  plot/ymd_plot.cpp)
 add_library(cornering::io ALIAS cornering_io)
 set_target_properties(cornering_io PROPERTIES EXPORT_NAME io POSITION_INDEPENDENT_CODE ON)
 target_link_libraries(cornering_io PUBLIC cornering PRIVATE Threads::Threads)

@@ -384,4 +384,40 @@ std::string describe(const Manoeuvre& m) {
   return "?";
 }
 
+/// The values of a grid option: A:B:N (N values from A to B, both included)
+/// or a comma-separated list of numbers, times `scale`.
+std::vector<double> grid_values(const std::vector<std::string>& items, const char* option, double scale) {
+  std::vector<double> values;
+  auto number = [&](const std::string& text, const std::string& item) {
+    try {
+      return list_number(item, text, "a number or A:B:N");
+    } catch (const std::invalid_argument& e) {
+      throw Failure(kUsageError, std::string(option) + " " + e.what());
+    }
+  };
+  for (const std::string& item : items) {
+    const std::size_t c1 = item.find(':');
+    if (c1 == std::string::npos) {
+      values.push_back(number(item, item) * scale);
+      continue;
+    }
+    const std::size_t c2 = item.find(':', c1 + 1);
+    if (c2 == std::string::npos || item.find(':', c2 + 1) != std::string::npos) {
+      throw Failure(kUsageError, std::string(option) + " " + printable_line(item) + ": expected A:B:N (N values from A to B)");
+    }
+    const double a = number(item.substr(0, c1), item), b = number(item.substr(c1 + 1, c2 - c1 - 1), item);
+    const double n = number(item.substr(c2 + 1), item);
+    if (!(n >= 1 && n <= 100000 && n == std::floor(n))) {
+      throw Failure(kUsageError, std::string(option) + " " + printable_line(item) + ": N must be a whole number from 1 to 100000");
+    }
+    if (n == 1 && a != b) {
+      throw Failure(kUsageError, std::string(option) + " " + printable_line(item) + ": one value needs A = B");
+    }
+    const int count = static_cast<int>(n);
+    for (int k = 0; k < count; ++k) values.push_back((count == 1 ? a : a + (b - a) * k / (count - 1)) * scale);
+  }
+  if (values.size() > 100000) throw Failure(kUsageError, std::string(option) + ": at most 100000 values");
+  return values;
+}
+
 }  // namespace cornering::cli

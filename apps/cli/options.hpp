@@ -57,6 +57,11 @@ std::vector<Manoeuvre> manoeuvres(const ManoeuvreArgs& args, const ModelRange& r
 /// an item that is neither, a step <= 0, STOP < START, or more than `max_values`.
 std::vector<double> expand_value_list(const std::vector<std::string>& items, double scale, std::size_t max_values);
 
+/// The values of a grid option (map, ymd): each item A:B:N (N values from A
+/// to B, both included) or a comma-separated list of numbers, times `scale`
+/// (throws Failure naming `option`).
+std::vector<double> grid_values(const std::vector<std::string>& items, const char* option, double scale);
+
 /// `text` (part of the list item `item`) as a finite number; throws
 /// std::invalid_argument ("ITEM: expected <expected>") otherwise.
 double list_number(const std::string& item, const std::string& text, const char* expected);

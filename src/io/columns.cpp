@@ -3,6 +3,7 @@
 #include "cornering/io/columns.hpp"
 
 #include <cmath>
+#include <initializer_list>
 
 namespace cornering {
 
@@ -244,6 +245,106 @@ const Table<MapPoint>& map_table() {
   return table;
 }
 
+namespace {
+
+/// The columns of a steady state a yaw moment diagram's node reports (its
+/// inputs beta, delta and u are the node's own; it is not an equilibrium, so
+/// no manoeuvre, stability or handling-diagram ordinate), in `names`' order.
+std::vector<Column<SteadyState>> state_columns(std::initializer_list<std::string_view> names) {
+  std::vector<Column<SteadyState>> out;
+  for (std::string_view n : names) {
+    for (const Column<SteadyState>& c : steady_state_columns()) {
+      if (c.name == n) out.push_back(c);
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+const Table<YmdPoint>& ymd_table() {
+  using R = YmdPoint;
+  static const std::vector<Column<R>> head = {
+      {"kind", "", "node (a grid node) or trim (N = 0 on a constant-steer line: a steady state)", ColumnType::text,
+       nullptr, [](const R& p) { return to_string(p.kind); }},
+      {"i", "-", "a node's index in the sideslip grid; empty for a trim point", ColumnType::optional_number,
+       [](const R& p) { return p.i >= 0 ? double(p.i) : NAN; }},
+      {"j", "-", "the constant-steer line: the index in the steer grid", ColumnType::optional_number,
+       [](const R& p) { return p.j >= 0 ? double(p.j) : NAN; }},
+      {"beta", "rad", "sideslip angle of the centre of mass, v / u (held)", ColumnType::number,
+       [](const R& p) { return p.beta; }, nullptr, "sideslip angle β"},
+      {"delta", "rad", "road steer angle of the front wheels (held)", ColumnType::number,
+       [](const R& p) { return p.delta; }, nullptr, "steer angle δ"},
+      {"u", "m/s", "forward speed (held)", ColumnType::number, [](const R& p) { return p.u; }},
+  };
+  static const std::vector<Column<SteadyState>> ay = state_columns({"ay"});
+  static const std::vector<Column<SteadyState>> rest = state_columns(
+      {"rho", "alpha1", "alpha2", "xi21", "xi22", "Mz2", "Fx21", "Fx22", "Fy1", "Fy2", "Fz11", "Fz12", "Fz21", "Fz22",
+       "T", "Td", "clutch", "tyre_limit"});
+  static const std::vector<Column<R>> moment = {
+      {"N", "N m", "yaw moment left over, Fy1 a1 - Fy2 a2 + Mz2: > 0 turns the car further left", ColumnType::number,
+       [](const R& p) { return p.N; }, nullptr, "yaw moment N"},
+      {"Cn", "-", "yaw moment coefficient N / (m g l)", ColumnType::number, [](const R& p) { return p.Cn; }, nullptr,
+       "yaw moment coefficient C_N"},
+  };
+  static const std::vector<Column<R>> derivatives = {
+      {"dN_dbeta", "N m/rad", "stability moment derivative dN/dbeta at constant delta (ay, spins, Mz2 re-solved)",
+       ColumnType::optional_number, [](const R& p) { return p.dN_dbeta; }},
+      {"dN_ddelta", "N m/rad", "control moment derivative dN/ddelta at constant beta (ay, spins, Mz2 re-solved)",
+       ColumnType::optional_number, [](const R& p) { return p.dN_ddelta; }},
+  };
+  static const std::vector<Column<R>> tail = {
+      {"status", "",
+       "solved, beyond-fold (past the fold of its line), physical-limit (a wheel lifts first), outside-range or "
+       "not-converged; the state is empty unless solved",
+       ColumnType::text, nullptr, [](const R& p) { return to_string(p.status); }},
+      {"message", "", "why the node has nothing; empty when solved", ColumnType::text, nullptr,
+       [](const R& p) { return std::string_view(p.message); }},
+  };
+  static const Table<SteadyState> ay_part = Table<SteadyState>("ymd lateral acceleration").add(ay);
+  static const Table<SteadyState> state_part = Table<SteadyState>("ymd state").add(rest);
+  static const Table<R> moment_part = Table<R>("ymd moment").add(moment);
+  static const Table<R> derivative_part = Table<R>("ymd derivatives").add(derivatives);
+  auto state = [](const R& p) { return p.status == YmdStatus::solved ? &p.state : nullptr; };
+  auto solved = [](const R& p) { return p.status == YmdStatus::solved ? &p : nullptr; };
+  static const Table<R> table = Table<R>("yaw moment diagram row")
+                                    .add(head)
+                                    .add(ay_part, +state)
+                                    .add(moment_part, +solved)
+                                    .add(state_part, +state)
+                                    .add(derivative_part, +solved)
+                                    .add(tail)
+                                    .labels(Formats::csv);
+  return table;
+}
+
+const Table<YmdMetrics>& ymd_metrics_table() {
+  using R = YmdMetrics;
+  // clang-format off
+#define CORNERING_YMD(member, unit, meaning) \
+  Column<R>{#member, unit, meaning, ColumnType::optional_number, [](const R& m) { return m.member; }}
+  // clang-format on
+  static const std::vector<Column<R>> columns = {
+      Column<R>{"u", "m/s", "the diagram's speed", ColumnType::number, [](const R& m) { return m.speed; }},
+      CORNERING_YMD(trim_ay_max, "m/s^2", "the trim point of largest |ay| (within the grid's steer angles)"),
+      CORNERING_YMD(trim_delta, "rad", "its steer angle"),
+      CORNERING_YMD(trim_beta, "rad", "its sideslip angle"),
+      CORNERING_YMD(trim_dN_dbeta, "N m/rad", "the stability moment derivative there"),
+      CORNERING_YMD(trim_dN_ddelta, "N m/rad", "the control moment derivative there"),
+      CORNERING_YMD(limit_ay, "m/s^2", "the diagram's limit: the solved node of largest |ay|"),
+      CORNERING_YMD(limit_Cn, "-", "the yaw moment coefficient there (the limit balance: > 0 turns in further)"),
+      CORNERING_YMD(limit_beta, "rad", "its sideslip angle"),
+      CORNERING_YMD(limit_delta, "rad", "its steer angle"),
+      CORNERING_YMD(straight_dN_dbeta, "N m/rad", "the stability moment derivative in straight running (ay = 0)"),
+      CORNERING_YMD(straight_dN_ddelta, "N m/rad", "the control moment derivative in straight running (ay = 0)"),
+      Column<R>{"solved", "-", "nodes with a balance", ColumnType::integer, [](const R& m) { return double(m.solved); }},
+      Column<R>{"empty", "-", "nodes without one", ColumnType::integer, [](const R& m) { return double(m.empty); }},
+  };
+#undef CORNERING_YMD
+  static const Table<R> table = Table<R>("yaw moment diagram metrics").add(columns).labels(Formats::csv);
+  return table;
+}
+
 const Table<SimulationSample>& simulation_table() {
   static const Table<SimulationSample> table = Table<SimulationSample>("simulation sample").add(simulation_columns());
   return table;
@@ -392,7 +493,7 @@ const std::vector<const ColumnTable*>& result_tables() {
   // In the order find_column searches them: a name's first table gives its meaning.
   static const std::vector<const ColumnTable*> tables = {
       &curve_table(), &map_table(),           &simulation_table(),    &metrics,
-      &tyre_table(),  &curve_summary_table(), &solve_failure_table(),
+      &tyre_table(),  &curve_summary_table(), &solve_failure_table(), &ymd_table(), &ymd_metrics_table(),
   };
   return tables;
 }

@@ -361,4 +361,69 @@ CurveTable read_curve_table(std::string_view text, const std::string& y_option, 
   return table;
 }
 
+namespace {
+
+/// The header of a CSV (after a byte-order mark), or empty.
+std::vector<std::string> csv_header(std::string_view& text, std::size_t& at) {
+  if (text.size() >= 3 && text.compare(0, 3, "\xEF\xBB\xBF") == 0) text.remove_prefix(3);
+  at = 0;
+  std::string_view line;
+  std::vector<std::string> header;
+  if (!next_line(text, at, line) || line.empty() || line.size() > PlotLimits::max_header_bytes) return header;
+  if (!split_fields(line, header) || header.size() > PlotLimits::max_columns) header.clear();
+  return header;
+}
+
+}  // namespace
+
+bool is_ymd_csv(std::string_view text) {
+  std::size_t at = 0;
+  const std::vector<std::string> header = csv_header(text, at);
+  auto has = [&](const char* name) { return std::find(header.begin(), header.end(), name) != header.end(); };
+  return has("kind") && has("Cn") && has("beta") && has("delta") && has("ay");
+}
+
+YmdPanel read_ymd_panel(std::string_view text, const std::string& title) {
+  std::size_t at = 0;
+  const std::vector<std::string> header = csv_header(text, at);
+  if (header.empty()) bad_input("the CSV is empty or its header cannot be read");
+  auto column = [&](const char* name) -> int {
+    const auto it = std::find(header.begin(), header.end(), name);
+    if (it == header.end()) {
+      bad_input(std::string("the CSV has no column \"") + name + "\"; a yaw moment diagram is `cornering ymd`'s CSV");
+    }
+    return static_cast<int>(it - header.begin());
+  };
+  const int c_kind = column("kind"), c_beta = column("beta"), c_delta = column("delta"), c_ay = column("ay"),
+            c_cn = column("Cn"), c_status = column("status"), c_vehicle = column("vehicle"),
+            c_diff = column("differential"), c_tyre = column("tyre"), c_u = column("u");
+  YmdPanel panel;
+  panel.gravity = kStandardG;
+  CsvRows rows(text, at, header.size());
+  std::vector<std::string> f;
+  std::string car;
+  double u = NAN;
+  while (rows.next(f)) {
+    if (panel.rows.size() >= 4'000'000) bad_input("the CSV holds more than 4000000 rows; one picture draws at most that many");
+    YmdPanelRow r;
+    if (f[c_kind] != "node" && f[c_kind] != "trim") {
+      bad_input("CSV row " + std::to_string(rows.row()) + ": kind must be node or trim");
+    }
+    r.trim = f[c_kind] == "trim";
+    if (!parse_double(f[c_beta], r.beta) || !parse_double(f[c_delta], r.delta)) {
+      bad_input("CSV row " + std::to_string(rows.row()) + ": beta and delta must be numbers");
+    }
+    r.solved = f[c_status] == "solved";
+    if (r.solved && (!parse_double(f[c_ay], r.ay) || !parse_double(f[c_cn], r.Cn))) {
+      bad_input("CSV row " + std::to_string(rows.row()) + ": a solved row needs ay and Cn");
+    }
+    if (car.empty()) car = f[c_vehicle] + ", " + f[c_diff] + " differential, " + f[c_tyre] + " tyres";
+    if (!std::isfinite(u)) u = number_or_nan(f[c_u]);
+    panel.rows.push_back(r);
+  }
+  if (panel.rows.empty()) bad_input("the CSV holds no row");
+  panel.title = !title.empty() ? title : "u = " + format_short(u, 6) + " m/s: " + car;
+  return panel;
+}
+
 }  // namespace cornering

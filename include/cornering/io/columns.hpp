@@ -16,6 +16,7 @@
 #include "cornering/map/map.hpp"
 #include "cornering/steady_state/steady_state.hpp"
 #include "cornering/tyres/tyre.hpp"
+#include "cornering/ymd/ymd.hpp"
 
 #include <string>
 #include <string_view>
@@ -98,6 +99,13 @@ const Table<CurveSummary>& curve_summary_table();
 /// JSON "message" where there is no steady state, CSV vehicle, differential,
 /// tyre.
 const Table<MapPoint>& map_table();
+/// A row of `cornering ymd`: kind, i, j, beta, delta, u, the balanced state
+/// (ay, rho, spins, Mz2, forces, loads, torques; empty where the node has
+/// none), N, Cn, dN_dbeta, dN_ddelta, status, message, CSV vehicle,
+/// differential, tyre.
+const Table<YmdPoint>& ymd_table();
+/// A row of `cornering ymd --metrics`: the diagram's numbers (YmdMetrics).
+const Table<YmdMetrics>& ymd_metrics_table();
 /// A sample of `cornering simulate`: simulation_columns().
 const Table<SimulationSample>& simulation_table();
 /// An evaluation of `cornering tyre`: Fz, kappa, alpha, gamma, Vx, Fx, Fy, Mz, tyre_limit.

@@ -182,4 +182,35 @@ struct SteadyStateMap;
 /// middle node. Throws PlotError.
 void plot_map(const Model& model, const SteadyStateMap& map, const std::string& output, const PlotOptions& options = {});
 
+struct YawMomentDiagram;
+/// One row of a yaw moment diagram as it is drawn.
+struct YmdPanelRow {
+  bool trim = false;    ///< a trim point (else a node)
+  bool solved = false;  ///< the node has a balance (else it is a gap in its lines)
+  double beta = NAN, delta = NAN;  ///< [rad]
+  double ay = NAN;                 ///< [m/s^2]
+  double Cn = NAN;                 ///< [-]
+};
+/// One yaw moment diagram to draw: its title, g (ay is drawn over g) and rows.
+struct YmdPanel {
+  std::string title;
+  double gravity = 9.81;
+  std::vector<YmdPanelRow> rows;
+};
+/// A diagram of the library (ymd.hpp) as a panel; an empty title: one from the speed and the car.
+YmdPanel ymd_panel(const Model& model, const YawMomentDiagram& diagram, const std::string& title = "");
+/// Whether a CSV is `cornering ymd`'s (its header has kind, beta, delta, ay and Cn).
+bool is_ymd_csv(std::string_view csv_text);
+/// A `cornering ymd` CSV as a panel (ay over the standard g = 9.81 m/s^2);
+/// an empty title: one from its speed and car. Throws PlotError.
+YmdPanel read_ymd_panel(std::string_view csv_text, const std::string& title = "");
+/// Draws yaw moment diagrams side by side (at most 6, three to a row) in one
+/// frame: Cn over ay / g, the lines of constant steer (blue) and of constant
+/// sideslip (red, dashed) with their values in degrees, the trim points on
+/// the axis and the limit (the node of largest |ay|) marked. Throws PlotError.
+void plot_ymd_panels(const std::vector<YmdPanel>& panels, const std::string& output, const PlotOptions& options = {});
+/// The same for one diagram of `model`.
+void plot_ymd(const Model& model, const YawMomentDiagram& diagram, const std::string& output,
+              const PlotOptions& options = {});
+
 }  // namespace cornering
