@@ -160,6 +160,9 @@ inline int regime_of(const cornering::Model& model, const cornering::SteadyState
 /// regime). Compiled once, in support.cpp: the equations' instantiation for
 /// every differential is heavy, and most test files ask for it.
 double residual_norm(const cornering::Model& model, const cornering::SteadyState& s);
+/// Every scaled residual at s from scratch, in the order of the equations
+/// (row 2 is the yaw balance, eq. (2)); empty if s cannot be evaluated.
+std::vector<double> residuals(const cornering::Model& model, const cornering::SteadyState& s);
 
 inline std::string data_file(const std::string& relative) { return std::string(CORNERING_DATA_DIR) + "/" + relative; }
 
