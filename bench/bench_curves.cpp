@@ -80,6 +80,30 @@ void BM_Map100(benchmark::State& state) {
 }
 BENCHMARK(BM_Map100)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
+/// A yaw moment diagram of the bundled car at 20 m/s over beta and delta in
+/// -10..10 deg, arg x arg nodes (21: the 50 ms target as a whole
+/// process; 201: its 1 s target), one builder reused: every constant-steer
+/// line, its trim points, the moment derivatives at every node.
+void BM_Ymd(benchmark::State& state) {
+  YmdBuilder builder{Model(reference_vehicle())};
+  YmdGrid grid;
+  grid.speed = 20.0;
+  const int n = static_cast<int>(state.range(0));
+  for (int i = 0; i < n; ++i) grid.beta.push_back(radians_from_degrees(-10.0 + 20.0 * i / (n - 1)));
+  grid.delta = grid.beta;
+  std::vector<YmdPoint> nodes, trim;
+  long solved = 0;
+  for (auto _ : state) {
+    for (std::size_t j = 0; j < grid.delta.size(); ++j) {
+      builder.line(grid, j, nodes, trim);
+      for (const YmdPoint& p : nodes) solved += p.status == YmdStatus::solved;
+    }
+  }
+  state.counters["solved_nodes/run"] = static_cast<double>(solved) / state.iterations();
+  state.counters["nodes_per_s"] = benchmark::Counter(static_cast<double>(n) * n, benchmark::Counter::kIsIterationInvariantRate);
+}
+BENCHMARK(BM_Ymd)->Arg(21)->Arg(201)->Unit(benchmark::kMillisecond);
+
 /// The 20 m/s curve of other differentials and tyres, beside the locked one
 /// (arg 0, as BM_Curve/0): 1 open; 2 limited-slip with the bundled car's
 /// [limited_slip] (its clutch slips, sticks and slips again: two branches and

@@ -43,3 +43,4 @@
 #include "cornering/vehicle/vehicle_file.hpp"
 #include "cornering/vehicle/bundled.hpp"
 #include "cornering/version.hpp"
+#include "cornering/ymd/ymd.hpp"
