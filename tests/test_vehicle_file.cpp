@@ -246,7 +246,7 @@ TEST_CASE("the bundled vehicle file is the reference vehicle", "[vehicle_file]")
 
 TEST_CASE("vehicle_keys lists exactly the keys of the bundled files, in order", "[vehicle_file]") {
   const std::vector<std::string> keys = cornering::vehicle_keys();
-  REQUIRE(keys.size() == 42);
+  REQUIRE(keys.size() == 44);
   CHECK(keys.front() == "name");
   CHECK(keys.back() == "rear_tyre.inflation_pressure");
   // Each bundled car has every key it can have (isotropic tyres or property

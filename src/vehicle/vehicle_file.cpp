@@ -80,7 +80,11 @@ struct KeySpec {
   double* (*field)(Vehicle&);
   Range scale = {};  // what a road vehicle plausibly has: keeps the numbers finite
   const char* missing_hint = nullptr;  // what to add, where a missing key needs more than its name
-  bool optional_table = false;  // its table may be absent (then none of its keys is read)
+  /// Where the key may be absent: a table the file may leave out (then none
+  /// of its keys is read; --set on its keys needs the table, except for a
+  /// table of one key), or the key alone.
+  enum class Optional : unsigned char { no, limited_slip, brakes, key };
+  Optional optional = Optional::no;
 };
 
 #define CORNERING_FIELD(expr) [](Vehicle& v) -> double* { return &v.expr; }
@@ -102,6 +106,9 @@ const KeySpec kSchema[] = {
      CORNERING_FIELD(body.cg_to_rear_axle), Range{1e-2, false, 100.0, false}},
     {"body.cg_height", Kind::number, "height h of G [m]", positive, CORNERING_FIELD(body.cg_height), Range{1e-2, false, 100.0, false}},
     {"body.drag_area", Kind::number, "drag area rho*S*Cx [kg/m]", non_negative, CORNERING_FIELD(body.drag_area), Range{-inf, true, 1e3, false}},
+    {"body.drag_height", Kind::number,
+     "height h_a of the drag's line of action [m] (the full pitch balance; default: the centre of mass's height)",
+     non_negative, CORNERING_FIELD(body.drag_height), Range{-inf, true, 100.0, false}, nullptr, KeySpec::Optional::key},
     {"front_axle.track", Kind::number, "front track t1 [m]", positive, CORNERING_FIELD(front_axle.track), Range{1e-2, false, 100.0, false}},
     {"front_axle.roll_centre_height", Kind::number, "front roll-centre height d1 [m]", any_finite,
      CORNERING_FIELD(front_axle.roll_centre_height), Range{-100.0, false, 100.0, false}},
@@ -124,12 +131,15 @@ const KeySpec kSchema[] = {
     {"drivetrain.differential", Kind::text, "differential (\"locked\", \"open\" or \"limited-slip\")", any_finite,
      nullptr},
     {"limited_slip.viscous_coefficient", Kind::number, "limited-slip viscous coefficient c [N m s/rad]",
-     non_negative, CORNERING_FIELD(limited_slip.viscous_coefficient), Range{-inf, true, 1e5, false}, nullptr, true},
+     non_negative, CORNERING_FIELD(limited_slip.viscous_coefficient), Range{-inf, true, 1e5, false}, nullptr,
+     KeySpec::Optional::limited_slip},
     {"limited_slip.preload", Kind::number, "limited-slip preload T0 [N m]", non_negative,
-     CORNERING_FIELD(limited_slip.preload), Range{-inf, true, 1e5, false}, nullptr, true},
+     CORNERING_FIELD(limited_slip.preload), Range{-inf, true, 1e5, false}, nullptr, KeySpec::Optional::limited_slip},
     {"limited_slip.torque_bias_ratio", Kind::number, "limited-slip torque-bias ratio TBR [-]",
      Range{1.0, false, inf, true}, CORNERING_FIELD(limited_slip.torque_bias_ratio), Range{-inf, true, 100.0, false},
-     nullptr, true},
+     nullptr, KeySpec::Optional::limited_slip},
+    {"brakes.front_share", Kind::number, "brake balance: the front axle's share phi of the brake torque [-]",
+     Range{0.0, true, 1.0, true}, CORNERING_FIELD(brakes.front_share), {}, nullptr, KeySpec::Optional::brakes},
     {"front_tyre.q1", Kind::number, "front tyre friction slope q1 [1/N]", non_positive, CORNERING_FIELD(front_tyre.isotropic.q1), Range{-1.0, false, inf, true}},
     {"front_tyre.q2", Kind::number, "front tyre friction at zero load q2 [-]", positive, CORNERING_FIELD(front_tyre.isotropic.q2), Range{1e-3, false, 100.0, false}},
     {"front_tyre.q3", Kind::number, "front tyre largest slip stiffness q3 [N/rad]", positive,
@@ -207,11 +217,18 @@ const DerivedKey* find_derived(std::string_view key) {
   return nullptr;
 }
 
-const char* const kSections[] = {"body",       "front_axle", "rear_axle",   "drivetrain",
-                                 "limited_slip", "front_tyre", "rear_tyre"};
+const char* const kSections[] = {"body",       "front_axle", "rear_axle", "drivetrain",
+                                 "limited_slip", "brakes",     "front_tyre", "rear_tyre"};
 
-/// True for a key of an optional table ([limited_slip]).
-bool in_optional_table(const KeySpec& s) { return s.optional_table; }
+/// True for a key of an optional table ([limited_slip], [brakes]).
+bool in_optional_table(const KeySpec& s) {
+  return s.optional == KeySpec::Optional::limited_slip || s.optional == KeySpec::Optional::brakes;
+}
+
+/// Whether the vehicle has the optional table of key s.
+bool has_table(const Vehicle& v, const KeySpec& s) {
+  return s.optional == KeySpec::Optional::brakes ? v.has_brakes : v.has_limited_slip;
+}
 
 /// A tyre key's group: 1 the isotropic coefficients q1..E, 2 a property
 /// file's (required with one), 3 a property file's (optional), 0 not a tyre
@@ -235,7 +252,8 @@ const TyreSpec& tyre_of(const Vehicle& v, std::string_view key) {
 /// Whether a vehicle has the key at all: keys of an absent optional table,
 /// and a tyre's keys of the other kind, are not there.
 bool has_key(const Vehicle& v, const KeySpec& s) {
-  if (in_optional_table(s)) return v.has_limited_slip;
+  if (in_optional_table(s)) return has_table(v, s);
+  if (s.optional == KeySpec::Optional::key) return std::isfinite(*s.field(const_cast<Vehicle&>(v)));
   const int group = tyre_group(s.key);
   if (group == 0) return true;
   const bool file = tyre_of(v, s.key).kind == TyreKind::property_file;
@@ -615,14 +633,16 @@ Vehicle from_table(const toml::table& root, const std::string& source, const std
   lines.option = option;
   Vehicle v;
   v.has_limited_slip = root.contains("limited_slip");
+  v.has_brakes = root.contains("brakes");
   for (const char* section : {"front_tyre", "rear_tyre"}) {
     const toml::table* t = root[section].as_table();
     const bool file = t && t->contains("property_file");
     tyre_of(v, section + std::string(".")).kind = file ? TyreKind::property_file : TyreKind::isotropic_magic_formula;
   }
   for (const KeySpec& s : kSchema) {
-    if (in_optional_table(s) && !v.has_limited_slip) continue;  // an optional table the file does not have
+    if (in_optional_table(s) && !has_table(v, s)) continue;  // an optional table the file does not have
     const toml::node* node = lookup(root, s.key);
+    if (!node && s.optional == KeySpec::Optional::key) continue;  // an optional key: its default
     if (const int group = tyre_group(s.key)) {
       const bool file = tyre_of(v, s.key).kind == TyreKind::property_file;
       const std::string key(s.key);
@@ -818,7 +838,8 @@ Vehicle apply_overrides(const Vehicle& base, const std::vector<KeyOverride>& ove
   for (const KeyOverride& o : overrides) {  // the file's keys first, then the derived ones
     if (find_derived(o.first)) continue;
     const KeySpec& spec = override_spec(o, option);
-    if (in_optional_table(spec) && !v.has_limited_slip) {
+    if (spec.optional == KeySpec::Optional::brakes) v.has_brakes = true;  // a table of one key: --set gives it
+    if (in_optional_table(spec) && !has_table(v, spec)) {
       throw VehicleFileError(std::string(option) + " " + o.first + "=" + o.second, o.first,
                              "the vehicle has no [limited_slip] table; add it to the vehicle file (viscous_coefficient, "
                              "preload, torque_bias_ratio)");

@@ -7,6 +7,7 @@
 #include "cornering/drivetrain/differential.hpp"
 #include "cornering/tyres/tyre.hpp"
 
+#include <limits>
 #include <memory>
 #include <string>
 
@@ -20,6 +21,14 @@ struct BodyParameters {
   double cg_to_rear_axle = 0.0;   ///< a2 [m]
   double cg_height = 0.0;         ///< h [m]
   double drag_area = 0.0;         ///< rho*S*Cx [kg/m]; drag Fa = drag_area u^2 / 2
+  /// h_a [m]: the height of the drag's line of action, for the full pitch
+  /// balance (docs/model.md section 15); NaN (the file has no key): h.
+  double drag_height = std::numeric_limits<double>::quiet_NaN();
+};
+
+/// The brakes (docs/model.md section 15): how the brake torque is shared.
+struct BrakeParameters {
+  double front_share = 0.0;  ///< phi in (0, 1): the front axle's share of the brake torque Tb
 };
 
 /// One axle's geometry and roll stiffness.
@@ -46,6 +55,10 @@ struct Vehicle {
   /// with --differential).
   LimitedSlipParameters limited_slip;
   bool has_limited_slip = false;  ///< the file (or the code) gave limited_slip
+  /// The [brakes] table: needed wherever a state brakes (ax < 0, or the drive
+  /// would need a negative torque), optional otherwise.
+  BrakeParameters brakes;
+  bool has_brakes = false;  ///< the file (or the code) gave brakes
   /// The law of Differential::custom (cornering/drivetrain/differential_law.hpp),
   /// set in code: no vehicle file holds one. Here rather than in ModelOptions
   /// because it belongs to the car, like its tyres and its [limited_slip]
