@@ -37,6 +37,7 @@ std::string_view to_string(Feasibility::Code c) {
     case Feasibility::Code::friction_exhausted: return "friction-exhausted";
     case Feasibility::Code::negative_speed_squared: return "negative-speed-squared";
     case Feasibility::Code::non_finite: return "non-finite";
+    case Feasibility::Code::needs_brakes: return "needs-brakes";
   }
   return "?";
 }
@@ -81,9 +82,9 @@ CORNERING_VALUES(SolveStatus, SolveStatus::converged, SolveStatus::not_converged
                  SolveStatus::interrupted)
 CORNERING_VALUES(Feasibility::Code, Feasibility::Code::ok, Feasibility::Code::wheel_lift,
                  Feasibility::Code::friction_exhausted, Feasibility::Code::negative_speed_squared,
-                 Feasibility::Code::non_finite)
+                 Feasibility::Code::non_finite, Feasibility::Code::needs_brakes)
 CORNERING_VALUES(PointKind, PointKind::regular, PointKind::start, PointKind::fold, PointKind::end,
-                 PointKind::stability, PointKind::stick, PointKind::slip)
+                 PointKind::stability, PointKind::stick, PointKind::slip, PointKind::brake, PointKind::drive)
 CORNERING_VALUES(StopReason, StopReason::reached_ay_end, StopReason::returned_to_start, StopReason::turn_reversed,
                  StopReason::beta_bound, StopReason::delta_bound, StopReason::xi_bound, StopReason::speed_bound,
                  StopReason::physical_limit, StopReason::point_budget, StopReason::step_too_small,

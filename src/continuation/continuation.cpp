@@ -36,6 +36,8 @@ std::string_view to_string(PointKind k) {
     case PointKind::stability: return "stability";
     case PointKind::stick: return "stick";
     case PointKind::slip: return "slip";
+    case PointKind::brake: return "brake";
+    case PointKind::drive: return "drive";
   }
   return "?";
 }
@@ -182,7 +184,7 @@ class Driver {
 
   /// The plan of a curve of manoeuvre `man` from the options, or why it cannot be traced.
   std::optional<std::string> plan(const Manoeuvre& man, Plan& p) const {
-    if (auto why = check(man, engine_.system().model().range())) return "invalid manoeuvre: " + *why;
+    if (auto why = check(man, engine_.system().model())) return "invalid manoeuvre: " + *why;
     const double ay0 = opt_.ay_start;
     p.turn = man.turn_sign();
     // At constant steer or radius ay turns with the manoeuvre: the end ay is
@@ -293,7 +295,7 @@ struct CurveTracer::Impl {
   Impl(Model m, const ContinuationOptions& o) : model(std::move(m)), options(o) {
     const std::string why = options.invalid_reason();
     if (!why.empty()) throw OptionsError("ContinuationOptions: " + why);
-    engine = detail::make_per_policy<detail::Engine>(model.differential(), model, Manoeuvre::constant_speed(20.0),
+    engine = detail::make_model_policy<detail::Engine>(model, model, Manoeuvre::constant_speed(20.0),
                                                      options.solver);
   }
 
@@ -310,7 +312,7 @@ struct CurveTracer::Impl {
 
   Model model;
   ContinuationOptions options;
-  detail::PerPolicy<detail::Engine> engine;
+  detail::PerModelPolicy<detail::Engine> engine;
 };
 
 CurveTracer::CurveTracer(Model model, const ContinuationOptions& options)
@@ -346,7 +348,7 @@ std::vector<SolveResult> CurveTracer::solve_on_branch(const Manoeuvre& manoeuvre
   if (points) points->assign(values.size(), CurvePoint{});
   for (std::size_t i = 0; i < values.size(); ++i) {
     std::string why;
-    if (auto m = check(manoeuvre, impl_->model.range())) {
+    if (auto m = check(manoeuvre, impl_->model)) {
       why = "invalid manoeuvre: " + *m;
     } else if (steer && manoeuvre.kind == ManoeuvreKind::constant_steer) {
       why = "the steer angle is held by this manoeuvre";
@@ -430,8 +432,8 @@ SolveResult PrincipalBranchSolver::solve(double ay) {
   // a state that breaks the law of the other one (stuck where the clutch must
   // slip), so the answer comes from the branch, which switches where the law does.
   const Model& model = impl_->tracer.model();
-  const bool regimes = detail::with_differential(
-      model.differential(), [&](auto policy) { return decltype(policy)::regimes(model) > 1; });
+  const bool regimes =
+      detail::with_model_policy(model, [&](auto policy) { return decltype(policy)::regimes(model) > 1; });
   if (regimes) return impl_->tracer.solve_on_branch(impl_->manoeuvre, {ay}).front();
   SolveResult cold = impl_->solver.solve(ay);
   if (cold.summary.status == SolveStatus::invalid_request) return cold;

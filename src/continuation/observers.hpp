@@ -612,8 +612,20 @@ class HandlingCurve {
     trace_.flush(INFINITY);
     if (switch_to_) {  // the point of the switch, labelled with the regime it enters
       const Model& model = trace_.problem.system().model();
-      candidate.kind = Diff::event_name(model, *switch_to_) == "stick" ? PointKind::stick : PointKind::slip;
+      std::string_view name;
+      if constexpr (is_quasi_v<Diff>) {
+        name = Diff::event_name(model, trace_.problem.system().regime(), *switch_to_);
+      } else {
+        name = Diff::event_name(model, *switch_to_);
+      }
+      candidate.kind = name == "stick"   ? PointKind::stick
+                       : name == "brake" ? PointKind::brake
+                       : name == "drive" ? PointKind::drive
+                                         : PointKind::slip;
       candidate.state.clutch = Diff::clutch(model, *switch_to_);
+      if constexpr (is_quasi_v<Diff>) {
+        candidate.state.regime = Diff::braking(model, *switch_to_) ? LongitudinalRegime::brake : LongitudinalRegime::drive;
+      }
     }
     trace_.curve.points.push_back(std::move(candidate));
     trace_.step_y = trace_.step_t = nullptr;
@@ -676,7 +688,10 @@ class HandlingCurve {
     ++trace_.folds;
     trace_.from = &y_fold;
     trace_.from_t = &folds_.t_fold();
-    if (!targets_.active()) return std::nullopt;
+    if (!targets_.active()) {
+      if (trace_.problem.options().stop_at_fold) return Stop{StopReason::reached_ay_end, "stopped at the first fold"};
+      return std::nullopt;
+    }
     const double g = trace_.problem.g();
     targets_.fail_pending(g,
                           (targets_.component() == N

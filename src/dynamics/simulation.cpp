@@ -580,6 +580,10 @@ class Simulator {
 SimulationResult simulate(const Model& model, const SimulationOptions& options, const SimulationSink& sink) {
   const std::string why = options.invalid_reason();
   if (!why.empty()) throw OptionsError("SimulationOptions: " + why);
+  if (model.longitudinal()) {
+    throw OptionsError("simulate runs the equations of motion of the paper's model: use a model without "
+                       "ModelOptions::longitudinal (no --ax, --pitch-transfer paper)");
+  }
   return detail::with_differential(model.differential(), [&](auto policy) {
     using Policy = decltype(policy);
     if constexpr (std::is_same_v<Policy, detail::CustomDifferential>) {

@@ -196,6 +196,10 @@ struct MapBuilder::Impl {
   Impl(Model m, const MapOptions& o) : model(std::move(m)), options(o), tracer(model, o.continuation) {
     const std::string why = options.invalid_reason();
     if (!why.empty()) throw OptionsError("MapOptions: " + why);
+    if (model.longitudinal()) {
+      throw OptionsError("a map of the quasi-steady model (ModelOptions::longitudinal: --ax, --pitch-transfer full) "
+                         "is not available: map at ax = 0 with the paper's pitch balance");
+    }
     equations = detail::make_per_policy<detail::MapEquations>(model.differential(), model, options);
   }
 

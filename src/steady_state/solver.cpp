@@ -20,6 +20,20 @@ std::string SolverOptions::invalid_reason() const {
   return {};
 }
 
+std::optional<std::string> check(const Manoeuvre& m, const Model& model) {
+  if (auto why = check(m, model.range())) return why;
+  if (m.longitudinal() && !model.longitudinal()) {
+    return std::string("ax != 0 (or a g-g ray) needs the quasi-steady model (ModelOptions::longitudinal, the CLI's "
+                       "--ax)");
+  }
+  const bool brakes = m.is_ray() ? std::cos(m.ray_theta) < -1e-12 : m.ax < 0.0;
+  if (brakes && !model.vehicle().has_brakes) {
+    return std::string("braking (ax < 0) needs the brake balance: add [brakes] front_share to the vehicle file "
+                       "(or --set brakes.front_share=...)");
+  }
+  return std::nullopt;
+}
+
 std::string describe(const Feasibility& f) {
   static const char* const names[] = {"front left", "front right", "rear left", "rear right"};
   const int index = f.wheel == 11 ? 0 : f.wheel == 12 ? 1 : f.wheel == 21 ? 2 : f.wheel == 22 ? 3 : -1;
@@ -34,6 +48,8 @@ std::string describe(const Feasibility& f) {
     case Feasibility::Code::negative_speed_squared:
       return "u^2 would be negative (ay and the path curvature turn opposite ways)";
     case Feasibility::Code::non_finite: return "a value became infinite or NaN";
+    case Feasibility::Code::needs_brakes:
+      return "the state would need braking (a negative drive torque) and the vehicle has no [brakes] front_share";
   }
   return "unknown limit";
 }
@@ -106,7 +122,7 @@ SolveResult solve_from(detail::Engine<Diff>& engine, double ay, const detail::Ki
   const auto& system = engine.system();
   SolveResult result;
   SolveSummary& s = result.summary;
-  if (auto why = check(system.manoeuvre(), system.model().range())) {
+  if (auto why = check(system.manoeuvre(), system.model())) {
     s.status = SolveStatus::invalid_request;
     s.message = "invalid manoeuvre: " + *why;
     return result;
@@ -176,7 +192,7 @@ struct NewtonSolver::Impl {
   Impl(Model m, const Manoeuvre& man, const SolverOptions& o)
       : model(std::move(m)),
         manoeuvre(man),
-        engine(detail::make_per_policy<detail::Engine>(model.differential(), model, man, o)) {}
+        engine(detail::make_model_policy<detail::Engine>(model, model, man, o)) {}
 
   template <class F>
   auto visit(F&& f) {
@@ -185,7 +201,7 @@ struct NewtonSolver::Impl {
 
   Model model;
   Manoeuvre manoeuvre;
-  detail::PerPolicy<detail::Engine> engine;
+  detail::PerModelPolicy<detail::Engine> engine;
 };
 
 NewtonSolver::NewtonSolver(Model model, const Manoeuvre& manoeuvre, const SolverOptions& options) {
@@ -199,7 +215,7 @@ NewtonSolver& NewtonSolver::operator=(NewtonSolver&&) noexcept = default;
 
 SolveResult NewtonSolver::solve(double ay) {
   const detail::Kinematics<double> guess =
-      check(impl_->manoeuvre, impl_->model.range()) || check_ay(impl_->manoeuvre, ay) ? detail::Kinematics<double>{}
+      check(impl_->manoeuvre, impl_->model) || check_ay(impl_->manoeuvre, ay) ? detail::Kinematics<double>{}
                                                                 : detail::linear_estimate(impl_->model, impl_->manoeuvre, ay);
   return impl_->visit([&](auto& e) { return solve_from(e, ay, guess); });
 }

@@ -75,6 +75,41 @@ CurveRates rates_along(const System& sys, const Vec& y, const Vec& t) {
   return r;
 }
 
+/// The front wheels' longitudinal forces in body axes: with the exact slips
+/// as computed; with the linearised ones Fx1j - Fy1j delta, to first order
+/// as in eq. (2) (Fx1j = 0 for free-rolling wheels).
+inline void set_front_forces(const Model& model, const Kinematics<double>& k, const Forces<double>& f,
+                             SteadyState& s) {
+  if (model.exact_kinematics()) {
+    s.Fx11 = f.Fx11;
+    s.Fx12 = f.Fx12;
+  } else {
+    s.Fx11 = f.Fx11 - f.Fy11 * k.delta;
+    s.Fx12 = f.Fx12 - f.Fy12 * k.delta;
+  }
+}
+
+/// The quasi-steady part of a reported state (docs/model.md section 15): ax,
+/// the front slips and forces (body axes), the regime, the drive torque T
+/// (0 under braking) and the brake torque Tb. A quasi-steady state is not an
+/// equilibrium: its stability is not judged.
+template <class Diff>
+void set_longitudinal(const Model& model, int regime, const Kinematics<double>& k, const Forces<double>& f,
+                      SteadyState& s) {
+  const Vehicle& v = model.vehicle();
+  const double R2 = v.rear_axle.rolling_radius;
+  const double mgR2 = v.body.mass * v.gravity * R2;
+  s.ax = k.ax;
+  s.kappa11 = k.kappa11;
+  s.kappa12 = k.kappa12;
+  const bool braking = Diff::braking(model, regime);
+  s.regime = braking ? LongitudinalRegime::brake : LongitudinalRegime::drive;
+  s.T = braking ? 0.0 : k.tau * mgR2;
+  s.Tb = braking ? -k.tau * mgR2 : 0.0;
+  s.stability_judged = false;
+  s.stable = false;
+}
+
 /// The reported state at the engine's cached point (no re-evaluation).
 template <class Diff>
 SteadyState state_at_cache(const Engine<Diff>& engine) {
@@ -83,7 +118,12 @@ SteadyState state_at_cache(const Engine<Diff>& engine) {
   SteadyState s = make_steady_state(system.manoeuvre(), k, engine.forces(), system.model().derived().l);
   set_torques(system.model().vehicle().rear_axle.rolling_radius, engine.forces(), s);
   s.clutch = Diff::clutch(system.model(), system.regime());
-  judge_stability(system.model(), system.regime(), k, engine.forces(), s);
+  set_front_forces(system.model(), k, engine.forces(), s);
+  if constexpr (is_quasi_v<Diff>) {
+    set_longitudinal<Diff>(system.model(), system.regime(), k, engine.forces(), s);
+  } else {
+    judge_stability(system.model(), system.regime(), k, engine.forces(), s);
+  }
   return s;
 }
 

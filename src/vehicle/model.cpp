@@ -127,6 +127,12 @@ Model::Model(Vehicle vehicle, const ModelOptions& options)
               : SlipKinematics::linear)) {
   const std::string why = range_.invalid_reason();
   if (!why.empty()) throw OptionsError("ModelRange: " + why);
+  if (options.pitch_transfer != PitchTransfer::paper && options.pitch_transfer != PitchTransfer::full) {
+    throw OptionsError("ModelOptions: the pitch transfer " + std::to_string(static_cast<int>(options.pitch_transfer)) +
+                       " is not one of PitchTransfer's values (paper, full)");
+  }
+  pitch_transfer_ = options.pitch_transfer;
+  longitudinal_ = options.longitudinal || pitch_transfer_ == PitchTransfer::full;
   if (options.differential) vehicle_.differential = *options.differential;
   // Valid by construction: a vehicle built in code is checked as a file is
   // (physical ranges, cross-checks, finite derived quantities; not the

@@ -73,6 +73,10 @@ struct YmdBuilder::Impl {
   Impl(Model m, const YmdOptions& o) : model(std::move(m)), options(o) {
     const std::string why = options.invalid_reason();
     if (!why.empty()) throw OptionsError("YmdOptions: " + why);
+    if (model.longitudinal()) {
+      throw OptionsError("the yaw moment diagram is drawn at ax = 0 with the paper's pitch balance: use a model "
+                         "without ModelOptions::longitudinal (no --ax, --pitch-transfer paper)");
+    }
     lines = detail::make_per_policy<detail::YmdLines>(model.differential(), model, options);
   }
   Model model;

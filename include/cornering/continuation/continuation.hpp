@@ -42,6 +42,8 @@ struct ContinuationOptions {
   /// anyway. (With StabilityCriterion::spin_held, which flips at a fold, it is
   /// not located.)
   bool locate_stability_changes = true;
+  /// End the curve at its first fold (the g-g envelope's rays).
+  bool stop_at_fold = false;
   /// Checked once per point: when it becomes true the curve stops, keeping
   /// every point solved so far (Ctrl-C, SIGTERM, a GUI's cancel button).
   const std::atomic<bool>* cancel = nullptr;
@@ -60,8 +62,10 @@ enum class PointKind {
   stability,  ///< a located change of `stable`: the largest real part of the eigenvalues is 0 there
   stick,      ///< a limited-slip differential's clutch sticks here (|Td| = Tcap, dw = 0)
   slip,       ///< and starts to slip here
+  brake,      ///< the drive torque reaches 0 and the brakes take over (docs/model.md section 15)
+  drive,      ///< the brake torque reaches 0 and the drive takes over
 };
-/// "regular", "start", "fold", "end", "stability", "stick", "slip"
+/// "regular", "start", "fold", "end", "stability", "stick", "slip", "brake", "drive"
 std::string_view to_string(PointKind k);
 
 /// Rates of change along the curve per unit arclength (SI quantities).

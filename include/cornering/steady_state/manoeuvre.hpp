@@ -11,6 +11,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -44,10 +45,28 @@ inline std::string_view to_string(ManoeuvreKind k) {
 struct Manoeuvre {
   ManoeuvreKind kind = ManoeuvreKind::constant_speed;
   double held = 0.0;  ///< u [m/s], delta [rad] or R [m]; negative delta or R is a right turn
+  /// Constant speed only: the longitudinal acceleration held [m/s^2] (> 0
+  /// accelerating, < 0 braking): a quasi-steady state, du/dt = ax (docs/model.md
+  /// section 15; needs ModelOptions::longitudinal when not 0).
+  double ax = 0.0;
+  /// Constant speed only: a ray of the g-g plane instead, (ay, ax) = r (sin
+  /// theta, cos theta) with r >= 0 the free parameter (the curve's "ay" is then
+  /// r; each state reports its own ay and ax). NaN: no ray.
+  double ray_theta = std::numeric_limits<double>::quiet_NaN();
 
-  static Manoeuvre constant_speed(double u_m_per_s) { return {ManoeuvreKind::constant_speed, u_m_per_s}; }
+  static Manoeuvre constant_speed(double u_m_per_s, double ax_m_per_s2 = 0.0) {
+    return {ManoeuvreKind::constant_speed, u_m_per_s, ax_m_per_s2};
+  }
   static Manoeuvre constant_steer(double delta_rad) { return {ManoeuvreKind::constant_steer, delta_rad}; }
   static Manoeuvre constant_radius(double R_m) { return {ManoeuvreKind::constant_radius, R_m}; }
+  /// The ray of direction theta [rad] (0: pure traction, pi/2: a left turn,
+  /// pi: pure braking) at speed u.
+  static Manoeuvre gg_ray(double u_m_per_s, double theta_rad) {
+    return {ManoeuvreKind::constant_speed, u_m_per_s, 0.0, theta_rad};
+  }
+  bool is_ray() const { return !std::isnan(ray_theta); }
+  /// Quasi-steady: ax != 0 or a ray (ModelOptions::longitudinal).
+  bool longitudinal() const { return ax != 0.0 || is_ray(); }
 
   /// +1 for a left turn, -1 for a right turn; 0 when the manoeuvre itself does
   /// not say (constant speed: the sign of ay decides).
@@ -64,6 +83,11 @@ struct Manoeuvre {
 inline std::optional<std::string> check(const Manoeuvre& m, const ModelRange& range = {}) {
   const double x = m.held;
   if (!std::isfinite(x)) return "the held value must be a finite number";
+  if (!std::isfinite(m.ax) || std::isinf(m.ray_theta)) return "ax and the ray's direction must be finite numbers";
+  if (m.kind != ManoeuvreKind::constant_speed && m.longitudinal()) {
+    return "ax != 0 (or a g-g ray) needs the constant-speed manoeuvre: at constant steer or radius the speed would "
+           "change";
+  }
   switch (m.kind) {
     case ManoeuvreKind::constant_speed:
       if (x <= 0.0) return "the speed must be > 0 m/s";

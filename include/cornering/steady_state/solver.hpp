@@ -61,6 +61,12 @@ struct SolveResult {
 };
 
 /// One line naming a physical limit, e.g. "the rear left wheel lifts (Fz21 <= 0)".
+/// Why `model` cannot run `m`, or nothing: check(m, model.range()), then
+/// the quasi-steady model's needs (docs/model.md section 15): ax != 0 or a
+/// g-g ray needs ModelOptions::longitudinal, and braking (ax < 0, a ray
+/// pointing backwards) the vehicle's [brakes].
+std::optional<std::string> check(const Manoeuvre& m, const Model& model);
+
 std::string describe(const Feasibility& f);
 
 /// Steady states of one manoeuvre: the library's one way to solve a state.

@@ -11,6 +11,14 @@
 namespace cornering {
 
 /// One steady state: the motion, the slips and every force. SI units, radians.
+/// How the car holds its speed (docs/model.md section 15).
+enum class LongitudinalRegime {
+  drive,  ///< the drive torque T >= 0 through the differential, the front wheels rolling
+  brake,  ///< T = 0, the brake torque Tb >= 0 shared by the brake balance
+};
+/// "drive" or "brake"
+inline std::string_view to_string(LongitudinalRegime r) { return r == LongitudinalRegime::brake ? "brake" : "drive"; }
+
 struct SteadyState {
   Manoeuvre manoeuvre;
   double ay = 0.0;      ///< lateral acceleration u^2 / R [m/s^2]
@@ -52,6 +60,18 @@ struct SteadyState {
   /// pair of eigenvalues; NaN where the pair is real.
   double wn = std::numeric_limits<double>::quiet_NaN();
   double zeta = std::numeric_limits<double>::quiet_NaN();
+  /// Whether `stable` was judged: not for a quasi-steady state (ax != 0, or
+  /// the longitudinal model), which is not an equilibrium (docs/model.md
+  /// section 15): its column is then empty.
+  bool stability_judged = true;
+  // The quasi-steady model (docs/model.md section 15); 0 in the paper's.
+  double ax = 0.0;       ///< longitudinal acceleration [m/s^2]
+  double Tb = 0.0;       ///< brake torque, all four wheels [N m]
+  double kappa11 = 0.0;  ///< front left longitudinal slip (ISO: < 0 braking) [-]
+  double kappa12 = 0.0;  ///< front right longitudinal slip [-]
+  double Fx11 = 0.0;     ///< front left longitudinal force (body axes) [N]
+  double Fx12 = 0.0;     ///< front right longitudinal force (body axes) [N]
+  LongitudinalRegime regime = LongitudinalRegime::drive;
 };
 
 /// Why a state cannot be evaluated (a physical limit, not a numerical one).
@@ -62,6 +82,9 @@ struct Feasibility {
     friction_exhausted,      ///< a tyre's friction coefficient is <= 0 at its load
     negative_speed_squared,  ///< u^2 < 0: ay and the curvature turn opposite ways
     non_finite,              ///< a value is infinite or NaN
+    /// the state would brake (the drive torque negative) and the vehicle has
+    /// no [brakes] (docs/model.md section 15)
+    needs_brakes,
   };
   Code code = Code::ok;
   int wheel = 0;  ///< 11, 12, 21 or 22 for wheel_lift / friction_exhausted

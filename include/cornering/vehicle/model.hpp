@@ -43,6 +43,19 @@ enum class SlipKinematics {
 /// The command-line spelling: "linear" or "exact".
 inline std::string_view to_string(SlipKinematics k) { return k == SlipKinematics::exact ? "exact" : "linear"; }
 
+/// Which longitudinal load transfer (pitch) the loads take (docs/model.md
+/// section 15).
+enum class PitchTransfer {
+  /// The paper's: m ax h / l, none at ax = 0 (the transfer of -m v r and of
+  /// the drag neglected).
+  paper,
+  /// The full pitch balance: (m (ax - u^2 beta rho) h + Fa h_a) / l, with the
+  /// drag Fa at its own height h_a (body.drag_height). Not zero at ax = 0.
+  full,
+};
+/// The command-line spelling: "paper" or "full".
+inline std::string_view to_string(PitchTransfer p) { return p == PitchTransfer::full ? "full" : "paper"; }
+
 /// Modelling choices; defaults give the paper's full nonlinear model.
 struct ModelOptions {
   /// ModelOptions{} is the full model; ModelOptions{TyreModel::linear} another tyre.
@@ -63,6 +76,13 @@ struct ModelOptions {
   /// The slips: empty for the default, linear with the paper's tyres and
   /// exact when an axle has a tyre property file.
   std::optional<SlipKinematics> kinematics;
+  /// The quasi-steady model of docs/model.md section 15: a longitudinal
+  /// acceleration ax (Manoeuvre::ax, the g-g rays), the front wheels' slips
+  /// and forces, the drive and braking regimes. Needed for ax != 0; at ax = 0
+  /// it gives the paper's states (to rounding), with the columns of section 15.
+  bool longitudinal = false;
+  /// The pitch balance; PitchTransfer::full needs (and implies) `longitudinal`.
+  PitchTransfer pitch_transfer = PitchTransfer::paper;
 };
 
 /// An immutable vehicle + options, with its derived quantities and its tyre
@@ -94,6 +114,9 @@ class Model {
   StabilityCriterion stability() const { return stability_; }
   SlipKinematics kinematics() const { return kinematics_; }
   bool exact_kinematics() const { return kinematics_ == SlipKinematics::exact; }
+  /// The quasi-steady model of section 15 (longitudinal, or full pitch).
+  bool longitudinal() const { return longitudinal_; }
+  PitchTransfer pitch_transfer() const { return pitch_transfer_; }
   /// The tyre models of the two axles (internal: cornering/internal/tyres/tyre_models.hpp).
   const detail::AxleTyres& axle_tyres() const { return *tyres_; }
 
@@ -102,6 +125,8 @@ class Model {
   DerivedQuantities derived_;
   TyreModel tyre_;
   bool mz2_load_coupling_;
+  bool longitudinal_ = false;
+  PitchTransfer pitch_transfer_ = PitchTransfer::paper;
   ModelRange range_;
   StabilityCriterion stability_;
   SlipKinematics kinematics_;

@@ -10,6 +10,7 @@
 #include "cornering/internal/drivetrain/differential_limited_slip.hpp"
 #include "cornering/internal/drivetrain/differential_locked.hpp"
 #include "cornering/internal/drivetrain/differential_open.hpp"
+#include "cornering/internal/drivetrain/quasi_steady.hpp"
 
 #include <memory>
 #include <stdexcept>
@@ -57,6 +58,13 @@ template <template <class> class Tmpl, class... P>
 struct Variant<Tmpl, PolicyList<P...>> {
   using type = std::variant<std::unique_ptr<Tmpl<P>>...>;
 };
+/// Every policy and its quasi-steady form (docs/model.md section 15).
+template <template <class> class Tmpl, class List>
+struct ModelVariant;
+template <template <class> class Tmpl, class... P>
+struct ModelVariant<Tmpl, PolicyList<P...>> {
+  using type = std::variant<std::unique_ptr<Tmpl<P>>..., std::unique_ptr<Tmpl<QuasiSteady<P>>>...>;
+};
 
 }  // namespace policy_detail
 
@@ -77,6 +85,32 @@ using PerPolicy = typename policy_detail::Variant<Tmpl, DifferentialPolicies>::t
 template <template <class> class Tmpl, class... Args>
 PerPolicy<Tmpl> make_per_policy(Differential d, Args&&... args) {
   return with_differential(d, [&](auto policy) -> PerPolicy<Tmpl> {
+    return std::make_unique<Tmpl<decltype(policy)>>(std::forward<Args>(args)...);
+  });
+}
+
+/// The policy of a model: its differential's, in its quasi-steady form when
+/// the model is the longitudinal one (ModelOptions::longitudinal): calls
+/// f(Policy{}) and returns its result.
+template <class F>
+decltype(auto) with_model_policy(const Model& model, F&& f) {
+  if (model.longitudinal()) {
+    return with_differential(model.differential(), [&](auto policy) -> decltype(auto) {
+      return std::forward<F>(f)(QuasiSteady<decltype(policy)>{});
+    });
+  }
+  return with_differential(model.differential(), std::forward<F>(f));
+}
+
+/// std::variant<std::unique_ptr<Tmpl<Policy>>...> over every policy and its
+/// quasi-steady form.
+template <template <class> class Tmpl>
+using PerModelPolicy = typename policy_detail::ModelVariant<Tmpl, DifferentialPolicies>::type;
+
+/// A PerModelPolicy holding a new Tmpl<the model's policy>(args...).
+template <template <class> class Tmpl, class... Args>
+PerModelPolicy<Tmpl> make_model_policy(const Model& model, Args&&... args) {
+  return with_model_policy(model, [&](auto policy) -> PerModelPolicy<Tmpl> {
     return std::make_unique<Tmpl<decltype(policy)>>(std::forward<Args>(args)...);
   });
 }

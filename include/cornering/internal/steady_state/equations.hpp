@@ -29,6 +29,11 @@ struct Kinematics {
   T xi21;   ///< non-dimensional spin of the rear left wheel, eq. (7) [-]
   T xi22;   ///< non-dimensional spin of the rear right wheel, eq. (7) [-]
   T Mz2;    ///< yaw moment of the rear longitudinal forces, eq. (4) [N m]
+  // The quasi-steady model (docs/model.md section 15; 0 in the paper's):
+  T ax = T(0.0);       ///< longitudinal acceleration du/dt [m/s^2]
+  T kappa11 = T(0.0);  ///< front left longitudinal slip (ISO, < 0 braking) [-]
+  T kappa12 = T(0.0);  ///< front right longitudinal slip [-]
+  T tau = T(0.0);      ///< the torque demand (T - Tb) / (m g R2) [-]: > 0 drive, < 0 braking
 };
 
 /// Everything the tyres produce at one state.
@@ -65,8 +70,27 @@ void note_limit(const Tyre& tyre, const TyreInput<T>& in, int wheel, Forces<T>& 
   }
 }
 
-template <class T>
+template <class T, bool Quasi = false>
 Feasibility evaluate_forces_exact(const Model& model, const Kinematics<T>& k, Forces<T>& out);
+
+/// The longitudinal load transfer of docs/model.md section 15, added to the
+/// loads: dFzx = m ax h / (2 l) per wheel (the paper's), or with the full
+/// pitch balance (m (ax - ay beta) h + Fa h_a) / (2 l); the fronts lose it,
+/// the rears gain it.
+template <class T>
+void add_pitch_transfer(const Model& model, const Kinematics<T>& k, WheelLoads<T>& Fz) {
+  const Vehicle& v = model.vehicle();
+  const double m = v.body.mass, h = v.body.cg_height, l2 = 2.0 * model.derived().l;
+  T dFzx = (m * h / l2) * k.ax;
+  if (model.pitch_transfer() == PitchTransfer::full) {
+    const double ha = std::isfinite(v.body.drag_height) ? v.body.drag_height : h;
+    dFzx = (m * h / l2) * (k.ax - k.ay * k.beta) + ((v.body.drag_area / 2.0) * ha / l2) * k.u2;
+  }
+  Fz.Fz11 = Fz.Fz11 - dFzx;
+  Fz.Fz12 = Fz.Fz12 - dFzx;
+  Fz.Fz21 = Fz.Fz21 + dFzx;
+  Fz.Fz22 = Fz.Fz22 + dFzx;
+}
 
 /// Tyre forces at a state, for the model's tyres and slip kinematics. Returns
 /// the first physical limit met (wheels in the order 11, 12, 21, 22); `out` is
@@ -94,9 +118,13 @@ Feasibility check_wheel_loads(const AxleTyres& tyres, const Loads& Fz) {
   return limit;
 }
 
-template <class T>
+/// Tyre forces at a state. With Quasi (the quasi-steady policies, section
+/// 15) the front wheels have their longitudinal slips, combined with the
+/// lateral, and the loads the longitudinal transfer; without, the paper's
+/// model exactly.
+template <class T, bool Quasi = false>
 Feasibility evaluate_forces(const Model& model, const Kinematics<T>& k, Forces<T>& out) {
-  if (model.exact_kinematics()) return evaluate_forces_exact(model, k, out);
+  if (model.exact_kinematics()) return evaluate_forces_exact<T, Quasi>(model, k, out);
   out.limit = -1;
   const Vehicle& v = model.vehicle();
   const DerivedQuantities& q = model.derived();
@@ -109,6 +137,7 @@ Feasibility evaluate_forces(const Model& model, const Kinematics<T>& k, Forces<T
   out.alpha1 = k.delta - k.beta - a1 * k.rho;  // eq. (9)
   out.alpha2 = -k.beta + a2 * k.rho;           // eq. (9)
   out.Fz = wheel_loads(v, q, k.ay, k.Mz2, model.mz2_load_coupling());  // eqs. (16)-(18)
+  if constexpr (Quasi) add_pitch_transfer(model, k, out.Fz);
 
   const AxleTyres& tyres = model.axle_tyres();
   if (const Feasibility limit = check_wheel_loads<T>(tyres, out.Fz); !limit.ok()) return limit;
@@ -123,12 +152,25 @@ Feasibility evaluate_forces(const Model& model, const Kinematics<T>& k, Forces<T
   const T alpha_rear = -out.alpha2;
   std::visit(
       [&](const auto& tyre) {
-        const TyreInput<T> left{T(0.0), alpha_front, out.Fz.Fz11, T(0.0), 0.0, u, false};
-        const TyreInput<T> right{T(0.0), alpha_front, out.Fz.Fz12, T(0.0), 0.0, u, true};
-        out.Fy11 = tyre.lateral_force(left);
-        out.Fy12 = tyre.lateral_force(right);
-        note_limit(tyre, left, 11, out);
-        note_limit(tyre, right, 12, out);
+        if constexpr (Quasi) {  // section 15: each front wheel's own longitudinal slip, combined
+          const TyreInput<T> left{k.kappa11, alpha_front, out.Fz.Fz11, T(0.0), 0.0, u, false};
+          const TyreInput<T> right{k.kappa12, alpha_front, out.Fz.Fz12, T(0.0), 0.0, u, true};
+          const TyreForce<T> f11 = tyre.forces(left);
+          const TyreForce<T> f12 = tyre.forces(right);
+          out.Fx11 = f11.Fx;  // wheel axes: the body-axis terms are those of section 15
+          out.Fx12 = f12.Fx;
+          out.Fy11 = f11.Fy;
+          out.Fy12 = f12.Fy;
+          note_limit(tyre, left, 11, out);
+          note_limit(tyre, right, 12, out);
+        } else {
+          const TyreInput<T> left{T(0.0), alpha_front, out.Fz.Fz11, T(0.0), 0.0, u, false};
+          const TyreInput<T> right{T(0.0), alpha_front, out.Fz.Fz12, T(0.0), 0.0, u, true};
+          out.Fy11 = tyre.lateral_force(left);
+          out.Fy12 = tyre.lateral_force(right);
+          note_limit(tyre, left, 11, out);
+          note_limit(tyre, right, 12, out);
+        }
       },
       tyres.front);
   std::visit(
@@ -160,7 +202,7 @@ Feasibility evaluate_forces(const Model& model, const Kinematics<T>& k, Forces<T
 /// (omega R2 / u = 1 + xi), 0 at the front; the front forces turned back into
 /// body axes. Nothing divides by u. The reported axle slip angles are those
 /// of the axle centres, with this model's sign (alpha = -alpha_ISO).
-template <class T>
+template <class T, bool Quasi>
 Feasibility evaluate_forces_exact(const Model& model, const Kinematics<T>& k, Forces<T>& out) {
   const Vehicle& v = model.vehicle();
   const DerivedQuantities& q = model.derived();
@@ -178,6 +220,7 @@ Feasibility evaluate_forces_exact(const Model& model, const Kinematics<T>& k, Fo
   out.alpha1 = -atan2(T(-sd + vy1 * cd), T(cd + vy1 * sd));
   out.alpha2 = -atan2(vy2, T(1.0 + 0.0 * k.rho));
   out.Fz = wheel_loads(v, q, k.ay, k.Mz2, model.mz2_load_coupling());  // eqs. (16)-(18)
+  if constexpr (Quasi) add_pitch_transfer(model, k, out.Fz);
 
   const AxleTyres& tyres = model.axle_tyres();
   if (const Feasibility limit = check_wheel_loads<T>(tyres, out.Fz); !limit.ok()) return limit;
@@ -189,7 +232,9 @@ Feasibility evaluate_forces_exact(const Model& model, const Kinematics<T>& k, Fo
           const T vx = 1.0 - k.rho * y;
           const T vxw = vx * cd + vy1 * sd;
           const T vyw = -vx * sd + vy1 * cd;
-          const TyreInput<T> in{T(0.0 * k.rho), atan2(vyw, vxw), side == 0 ? out.Fz.Fz11 : out.Fz.Fz12, T(0.0), 0.0,
+          T kappa = T(0.0 * k.rho);
+          if constexpr (Quasi) kappa = side == 0 ? k.kappa11 : k.kappa12;  // section 15: braked front wheels
+          const TyreInput<T> in{kappa, atan2(vyw, vxw), side == 0 ? out.Fz.Fz11 : out.Fz.Fz12, T(0.0), 0.0,
                                 u * value_of(vxw), side == 1};
           const TyreForce<T> fw = tyre.forces(in);
           note_limit(tyre, in, side == 0 ? 11 : 12, out);
@@ -234,9 +279,19 @@ struct BodyForces {
   T N;  ///< yaw moment about G: Fy1 a1 - Fy2 a2 + Mz2 [N m]
 };
 
-template <class T>
+template <class T, bool Quasi = false>
 BodyForces<T> body_forces(const Model& model, const Kinematics<T>& k, const Forces<T>& f) {
   const Vehicle& v = model.vehicle();
+  if constexpr (Quasi) {
+    if (!model.exact_kinematics()) {  // section 15 with the linearised slips: the front wheels' own Fx (wheel axes)
+      const T Fx1 = f.Fx11 + f.Fx12;
+      const T Fy1 = f.Fy1();
+      const T Fy2 = f.Fy2();
+      return {T(Fx1 + f.Fx2() - Fy1 * k.delta - (v.body.drag_area / 2.0) * k.u2), T(Fy1 + Fy2 + Fx1 * k.delta),
+              T((Fy1 + Fx1 * k.delta) * v.body.cg_to_front_axle - Fy2 * v.body.cg_to_rear_axle +
+                (v.front_axle.track / 2.0) * (f.Fx12 - f.Fx11) + k.Mz2)};
+    }
+  }
   if (model.exact_kinematics()) {  // every wheel's body-axis force at its place (docs/model.md section 11)
     const T Fx1 = f.Fx11 + f.Fx12;
     return {T(f.Fx2() + Fx1 - (v.body.drag_area / 2.0) * k.u2), T(f.Fy1() + f.Fy2()),
@@ -261,15 +316,20 @@ inline constexpr int kEquilibriumEquations = 4;
 
 /// The equilibrium (2) and the definition of Mz2 (4), scaled: forces by m g,
 /// moments by m g l. F must hold at least kEquilibriumEquations entries.
-template <class T, class Out>
+template <class T, class Out, bool Quasi = false>
 void equilibrium(const Model& model, const Kinematics<T>& k, const Forces<T>& f, Out& F) {
   const Vehicle& v = model.vehicle();
   const double m = v.body.mass;
   const double mg = m * v.gravity;
   const double mgl = mg * model.derived().l;
-  const BodyForces<T> b = body_forces(model, k, f);
-  // eq. (2), first row: -m u^2 beta rho = Fx2 - Fy1 delta - rhoSCx u^2 / 2 (u^2 rho = ay)
-  F[0] = (b.X + m * k.ay * k.beta) / mg;
+  const BodyForces<T> b = body_forces<T, Quasi>(model, k, f);
+  // eq. (2), first row: -m u^2 beta rho = Fx2 - Fy1 delta - rhoSCx u^2 / 2 (u^2 rho = ay);
+  // quasi-steady (section 15): m (ax - u^2 beta rho) = X
+  if constexpr (Quasi) {
+    F[0] = (b.X + m * k.ay * k.beta - m * k.ax) / mg;
+  } else {
+    F[0] = (b.X + m * k.ay * k.beta) / mg;
+  }
   // eq. (2), second row: m u^2 rho = Fy1 + Fy2
   F[1] = (b.Y - m * k.ay) / mg;
   // eq. (2), third row: 0 = Fy1 a1 - Fy2 a2 + Mz2

@@ -65,10 +65,19 @@ class SteadyStateSystem {
     k.beta = y[kBeta];
     k.Mz2 = moment_scale_ * y[kMz2];
     Diff::spins(y.template segment<Diff::spin_unknowns>(kSpin), k.xi21, k.xi22);
+    if constexpr (is_quasi_v<Diff>) Diff::unpack_longitudinal(y.template segment<Diff::spin_unknowns>(kSpin), k);
     const double h = manoeuvre_.held;
     switch (manoeuvre_.kind) {
       case ManoeuvreKind::constant_speed:  // u held, rho = ay / u^2
         k.u2 = T(h * h);
+        if constexpr (is_quasi_v<Diff>) {  // section 15: ax held, or (ay, ax) on a ray r (sin, cos)
+          if (manoeuvre_.is_ray()) {
+            k.ay = (g_ * std::sin(manoeuvre_.ray_theta)) * y[kLambda];
+            k.ax = (g_ * std::cos(manoeuvre_.ray_theta)) * y[kLambda];
+          } else {
+            k.ax = T(manoeuvre_.ax);
+          }
+        }
         k.rho = k.ay / (h * h);
         k.delta = y[kManoeuvre];
         break;
@@ -93,9 +102,13 @@ class SteadyStateSystem {
     y[kManoeuvre] = manoeuvre_.kind == ManoeuvreKind::constant_steer ? l_ * k.rho : k.delta;
     Eigen::Matrix<double, Diff::spin_unknowns, 1> spins;
     Diff::set_spins(k.xi21, k.xi22, spins);
+    if constexpr (is_quasi_v<Diff>) Diff::pack_longitudinal(k, spins);
     y.template segment<Diff::spin_unknowns>(kSpin) = spins;
     y[kMz2] = k.Mz2 / moment_scale_;
     y[kLambda] = k.ay / g_;
+    if constexpr (is_quasi_v<Diff>) {
+      if (manoeuvre_.is_ray()) y[kLambda] = std::hypot(k.ay, k.ax) / g_;  // r / g
+    }
     return y;
   }
 
@@ -112,9 +125,13 @@ class SteadyStateSystem {
     if (!std::isfinite(value_of(k.u2))) return {Feasibility::Code::non_finite, 0};
     Forces<T> local;
     Forces<T>& f = forces ? *forces : local;
-    const Feasibility feasible = evaluate_forces(*model_, k, f);
+    constexpr bool quasi = is_quasi_v<Diff>;
+    if constexpr (quasi) {  // a state that brakes needs brakes (section 15)
+      if (value_of(k.tau) < 0.0 && !model_->vehicle().has_brakes) return {Feasibility::Code::needs_brakes, 0};
+    }
+    const Feasibility feasible = evaluate_forces<T, quasi>(*model_, k, f);
     if (!feasible.ok()) return feasible;
-    equilibrium(*model_, k, f, F);
+    equilibrium<T, Residual<T>, quasi>(*model_, k, f, F);
     auto extra = F.template tail<Diff::extra_equations>();
     Diff::equations(*model_, regime_, k, f, extra);
     return {};
