@@ -19,6 +19,7 @@ add_library(cornering_cli_lib STATIC
   tyre.cpp
   vehicle.cpp
   merge.cpp
+  gg.cpp
   map.cpp
   ymd.cpp)
 target_include_directories(cornering_cli_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -2,7 +2,7 @@
 
 namespace cornering::cli {
 
-const char* command_list() { return "solve, sweep, metrics, map, ymd, simulate, paper, plot, coeffs, tyre, vehicle, merge"; }
+const char* command_list() { return "solve, sweep, metrics, map, ymd, gg, simulate, paper, plot, coeffs, tyre, vehicle, merge"; }
 
 std::map<std::string, Command> build_app(CLI::App& app) {
   app.description("cornering " + std::string(cornering::version()) +
@@ -24,6 +24,7 @@ std::map<std::string, Command> build_app(CLI::App& app) {
   commands["merge"] = add_merge(app);
   commands["map"] = add_map(app);
   commands["ymd"] = add_ymd(app);
+  commands["gg"] = add_gg(app);
   return commands;
 }
 

@@ -22,6 +22,7 @@ Command add_vehicle(CLI::App& app);
 Command add_merge(CLI::App& app);
 Command add_map(CLI::App& app);
 Command add_ymd(CLI::App& app);
+Command add_gg(CLI::App& app);
 
 /// A metrics table to write (cornering metrics, sweep --metrics FILE).
 struct MetricsRequest {

@@ -74,7 +74,7 @@ Command add_metrics(CLI::App& app) {
   auto args = std::make_shared<MetricsArgs>();
   CLI::App* sub = app.add_subcommand(
       "metrics", "Handling metrics, one row per curve: the limit, where stability is lost, understeer gradients and gains");
-  add_manoeuvre_options(*sub, args->manoeuvre, true);
+  add_manoeuvre_options(*sub, args->manoeuvre, true, true);
   add_model_options(*sub, args->model);
   sub->add_option("--ay-max", args->ay_max, "Stop each curve at this lateral acceleration [m/s^2] (as sweep)")
       ->type_name("A");
@@ -94,6 +94,7 @@ Command add_metrics(CLI::App& app) {
     request.output = args->output;
     request.json = args->format == "json";
     request.at_ay = parse_at_ay(args->at_ay, request.at_labels);
+    args->model.longitudinal = needs_longitudinal(args->manoeuvre);
     return run_sweep_curves(args->model, manoeuvres(args->manoeuvre, model_options(args->model).range), args->study,
                             args->ay_max, "", "", &request);
   };

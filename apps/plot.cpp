@@ -182,6 +182,31 @@ Command add_plot(CLI::App& app) {
       }
       return kOk;
     }
+    // g-g envelopes (`cornering gg`): overlaid, one colour per envelope.
+    if (is_gg_csv(first)) {
+      std::vector<GgPanel> panels;
+      for (std::size_t i = 0; i < args->inputs.size(); ++i) {
+        const std::string& in = args->inputs[i];
+        try {
+          const std::string text = i == 0 ? first : read_plot_input(in);
+          if (!is_gg_csv(text)) throw PlotError(PlotError::Kind::bad_input, "is not a g-g envelope like the first file");
+          const std::string label = args->labels.empty() ? in.substr(in.find_last_of('/') + 1) : args->labels[i];
+          panels.push_back(read_gg_panel(text, args->inputs.size() > 1 || !args->labels.empty() ? label : ""));
+        } catch (const PlotError& e) {
+          throw Failure(kUsageError, printable_line(in) + ": " + e.what());
+        }
+      }
+      try {
+        o.cancel = &interrupt_flag();
+        plot_gg_panels(panels, args->output, o);
+      } catch (const PlotError& e) {
+        throw Failure(e.kind() == PlotError::Kind::bad_input     ? kUsageError
+                      : e.kind() == PlotError::Kind::interrupted ? kInterrupted
+                                                                 : kIoError,
+                      e.what());
+      }
+      return kOk;
+    }
     if (args->inputs.size() == 1 && args->labels.empty()) {
       plot_or_fail(first, args->output, o);
       return kOk;

@@ -189,7 +189,7 @@ int run_solve(const SolveArgs& args) {
 Command add_solve(CLI::App& app) {
   auto args = std::make_shared<SolveArgs>();
   CLI::App* sub = app.add_subcommand("solve", "Steady states of one manoeuvre at given lateral accelerations (CSV)");
-  add_manoeuvre_options(*sub, args->manoeuvre, false);
+  add_manoeuvre_options(*sub, args->manoeuvre, false, true);
   sub->add_option("--ay", args->ay_items,
                   "Lateral acceleration(s) [m/s^2], comma-separated, each a number or START:STOP:STEP")
       ->required()
@@ -212,6 +212,7 @@ Command add_solve(CLI::App& app) {
     } catch (const std::invalid_argument& e) {
       throw Failure(kUsageError, std::string("--ay ") + e.what());
     }
+    args->model.longitudinal = needs_longitudinal(args->manoeuvre);
     return run_solve(*args);
   };
 }

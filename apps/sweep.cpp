@@ -477,7 +477,7 @@ Command add_sweep(CLI::App& app) {
   auto args = std::make_shared<SweepArgs>();
   CLI::App* sub = app.add_subcommand(
       "sweep", "Handling curves of one or more manoeuvres through their limit (one CSV, every curve)");
-  add_manoeuvre_options(*sub, args->manoeuvre, true);
+  add_manoeuvre_options(*sub, args->manoeuvre, true, true);
   add_model_options(*sub, args->model);
   sub->add_option("--ay-max", args->ay_max,
                   "Stop at this lateral acceleration [m/s^2]; default: follow the curve through its fold "
@@ -508,6 +508,7 @@ Command add_sweep(CLI::App& app) {
       request.output = args->metrics;
       request.at_ay = parse_at_ay(args->at_ay, request.at_labels);
     }
+    args->model.longitudinal = needs_longitudinal(args->manoeuvre);
     return run_sweep_curves(args->model, manoeuvres(args->manoeuvre, model_options(args->model).range), args->study,
                             args->ay_max, args->output, args->plot, args->metrics.empty() ? nullptr : &request,
                             args->format == "json");

@@ -26,6 +26,7 @@ add_library(cornering
   dynamics/stability_limited_slip.cpp
   dynamics/stability_locked.cpp
   dynamics/stability_open.cpp
+  gg/gg.cpp
   io/input_file.cpp
   io/text.cpp
   map/map.cpp
@@ -77,6 +78,7 @@ add_library(cornering_io
   io/output.cpp
   plot/axes.cpp
   plot/curve_table.cpp
+  plot/gg_plot.cpp
   plot/gnuplot.cpp
   plot/map_plot.cpp
   plot/read_csv.cpp

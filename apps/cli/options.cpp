@@ -83,6 +83,12 @@ void add_model_options(CLI::App& app, ModelArgs& args) {
   app.add_option("--max-angle-deg", args.max_angle_deg,
                  "The model's range: the largest |beta| and |delta| [deg] (default 28.6, i.e. 0.5 rad)")
       ->type_name("D");
+  app.add_option("--pitch-transfer", args.pitch_transfer,
+                 "The longitudinal load transfer: paper (m ax h / l) or full (with -m v r and the drag at "
+                 "body.drag_height; not 0 at ax = 0: the quasi-steady model)")
+      ->check(CLI::IsMember({"paper", "full"}))
+      ->default_str("paper")
+      ->type_name("BALANCE");
 }
 
 std::vector<KeyOverride> parse_overrides(const std::vector<std::string>& items, const char* option) {
@@ -137,6 +143,8 @@ ModelOptions model_options(const ModelArgs& args) {
     o.differential = *d;
   }
   o.mz2_load_coupling = !args.no_mz2_load_coupling;
+  o.pitch_transfer = args.pitch_transfer == "full" ? PitchTransfer::full : PitchTransfer::paper;
+  o.longitudinal = args.longitudinal;
   o.stability = args.stability == "spin-held" ? StabilityCriterion::spin_held : StabilityCriterion::motion;
   if (args.kinematics == "exact") o.kinematics = SlipKinematics::exact;
   if (args.kinematics == "linear") o.kinematics = SlipKinematics::linear;
@@ -169,7 +177,7 @@ std::vector<NamedFile> model_inputs(const ModelArgs& args) {
   return inputs;
 }
 
-void add_manoeuvre_options(CLI::App& app, ManoeuvreArgs& args, bool lists) {
+void add_manoeuvre_options(CLI::App& app, ManoeuvreArgs& args, bool lists, bool with_ax) {
   const std::string many = lists ? "[,...]" : "";
   auto* speed = app.add_option("--speed", args.speed, "Constant-speed manoeuvre at forward speed U [m/s], 0 < U <= 150")
                     ->type_name("U" + many);
@@ -188,6 +196,12 @@ void add_manoeuvre_options(CLI::App& app, ManoeuvreArgs& args, bool lists) {
   }
   speed->excludes(steer)->excludes(radius);
   steer->excludes(radius);
+  if (with_ax) {
+    app.add_option("--ax", args.ax,
+                   "With --speed: the longitudinal acceleration A [m/s^2] held (> 0 accelerating, < 0 braking, which "
+                   "needs [brakes] front_share): quasi-steady states, du/dt = A; `stable` is then empty")
+        ->type_name("A");
+  }
 }
 
 std::vector<Manoeuvre> manoeuvres(const ManoeuvreArgs& args, const ModelRange& range) {
@@ -202,12 +216,21 @@ std::vector<Manoeuvre> manoeuvres(const ManoeuvreArgs& args, const ModelRange& r
     }
   }
   std::vector<Manoeuvre> out;
+  if (args.ax) {
+    if (args.speed.empty()) {
+      throw Failure(kUsageError, "--ax needs the constant-speed manoeuvre (--speed): at constant steer or radius "
+                                 "the speed would change");
+    }
+    if (!std::isfinite(*args.ax) || std::abs(*args.ax) > 100.0) {
+      throw Failure(kUsageError, "--ax " + format_double(*args.ax) + ": expected an acceleration in [-100, 100] m/s^2");
+    }
+  }
   for (double u : args.speed) {
     if (!std::isfinite(u) || u <= 0.0 || u > range.max_speed) {
       throw Failure(kUsageError, "--speed " + format_double(u) + ": expected a speed in (0, " +
                                      format_short(range.max_speed) + "] m/s");
     }
-    out.push_back(Manoeuvre::constant_speed(u));
+    out.push_back(Manoeuvre::constant_speed(u, args.ax.value_or(0.0)));
   }
   for (double d : args.steer_deg) {
     const double max_deg = degrees_from_radians(range.max_abs_delta);

@@ -24,6 +24,8 @@ struct ModelArgs {
   std::optional<double> max_slip;       // |xi| bound
   std::optional<double> max_angle_deg;  // |beta|, |delta| bound [deg]
   std::vector<std::string> set;  // KEY=VALUE
+  std::string pitch_transfer = "paper";  // or full
+  bool longitudinal = false;  // set by a command whose manoeuvre has --ax != 0 (not an option of its own)
 };
 
 /// --vehicle and --set only (coeffs); add_model_options adds the model choices too.
@@ -45,8 +47,12 @@ struct ManoeuvreArgs {
   std::vector<double> speed;
   std::vector<double> steer_deg;
   std::vector<double> radius;
+  std::optional<double> ax;  ///< --ax [m/s^2], constant speed only (the quasi-steady model)
 };
-void add_manoeuvre_options(CLI::App& app, ManoeuvreArgs& args, bool lists);
+/// With `with_ax`, also --ax (the constant-speed manoeuvre's longitudinal acceleration).
+void add_manoeuvre_options(CLI::App& app, ManoeuvreArgs& args, bool lists, bool with_ax = false);
+/// True when the manoeuvres need the quasi-steady model (--ax != 0).
+inline bool needs_longitudinal(const ManoeuvreArgs& args) { return args.ax && *args.ax != 0.0; }
 /// The manoeuvres asked for, each checked against the model's range (throws Failure).
 std::vector<Manoeuvre> manoeuvres(const ManoeuvreArgs& args, const ModelRange& range = {});
 

@@ -24,6 +24,7 @@
 #include "cornering/io/io_enums.hpp"
 #include "cornering/io/json.hpp"
 #include "cornering/steady_state/linear_theory.hpp"
+#include "cornering/gg/gg.hpp"
 #include "cornering/map/map.hpp"
 #include "cornering/continuation/metrics.hpp"
 #include "cornering/steady_state/manoeuvre.hpp"

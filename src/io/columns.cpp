@@ -60,14 +60,24 @@ const std::vector<Column<SteadyState>>& steady_state_columns() {
       {"tyre_limit", "",
        "the first tyre-file limit a wheel is outside of, e.g. KPUMAX@21 (forces extrapolated); empty within them",
        ColumnType::text, nullptr, [](const S& s) { return s.tyre_limit; }},
-      {"stable", "", "1 if the steady state is asymptotically stable (steer and drive torque held)", ColumnType::flag,
-       [](const S& s) { return s.stable ? 1.0 : 0.0; }},
+      {"stable", "",
+       "1 if the steady state is asymptotically stable (steer and drive torque held); empty for a quasi-steady "
+       "state (ax != 0), which is not an equilibrium",
+       ColumnType::flag, [](const S& s) { return s.stability_judged ? (s.stable ? 1.0 : 0.0) : NAN; }},
       {"eig_max_re", "1/s", "largest real part of the eigenvalues of the equations of motion",
        ColumnType::optional_number, [](const S& s) { return s.eig_max_re; }},
       {"wn", "rad/s", "natural frequency of the lateral (sideslip-yaw) pair; empty where it is real",
        ColumnType::optional_number, [](const S& s) { return s.wn; }},
       {"zeta", "-", "damping ratio of the lateral pair; empty where it is real", ColumnType::optional_number,
        [](const S& s) { return s.zeta; }},
+      CORNERING_NUMBER(ax, "m/s^2", "longitudinal acceleration du/dt (> 0 accelerating, < 0 braking): 0 at steady state"),
+      CORNERING_NUMBER(Tb, "N m", "brake torque of the four wheels, shared by the brake balance (0 while driving)"),
+      CORNERING_NUMBER(kappa11, "-", "front left longitudinal slip (< 0 braking; 0 rolling freely)"),
+      CORNERING_NUMBER(kappa12, "-", "front right longitudinal slip"),
+      CORNERING_NUMBER(Fx11, "N", "front left longitudinal force in body axes (with the turned wheel's side force)"),
+      CORNERING_NUMBER(Fx12, "N", "front right longitudinal force in body axes"),
+      {"regime", "", "drive (the drive torque T >= 0, the front wheels rolling) or brake (T = 0, the brakes)",
+       ColumnType::text, nullptr, [](const S& s) { return to_string(s.regime); }},
   };
   return columns;
 }
@@ -345,6 +355,62 @@ const Table<YmdMetrics>& ymd_metrics_table() {
   return table;
 }
 
+const Table<GgPoint>& gg_table() {
+  using R = GgPoint;
+  static const std::vector<Column<R>> head = {
+      {"speed", "m/s", "forward speed of the envelope", ColumnType::number, [](const R& p) { return p.speed; }},
+      {"theta", "rad", "direction of the ray: (ay, ax) = r (sin theta, cos theta); 0 traction, pi braking",
+       ColumnType::number, [](const R& p) { return p.theta; }},
+      {"ay", "m/s^2", "lateral acceleration of the envelope, r sin theta", ColumnType::optional_number,
+       [](const R& p) { return p.ay; }, nullptr, "lateral acceleration a_y"},
+      {"ax", "m/s^2", "longitudinal acceleration of the envelope, r cos theta", ColumnType::optional_number,
+       [](const R& p) { return p.ax; }, nullptr, "longitudinal acceleration a_x"},
+      {"r", "m/s^2", "the envelope's radius along the ray: the largest r with quasi-steady states all along it",
+       ColumnType::optional_number, [](const R& p) { return p.r; }},
+      {"end", "", "fold (the continuation in r folds), physical-limit, outside-range, not-converged or interrupted",
+       ColumnType::text, nullptr, [](const R& p) { return to_string(p.end); }},
+  };
+  static const std::vector<Column<R>> tail = {
+      {"message", "", "how the ray ended, where it did not fold", ColumnType::text, nullptr,
+       [](const R& p) { return std::string_view(p.message); }},
+  };
+  // The state there without what the head says already (its speed, ay, ax).
+  static const std::vector<Column<SteadyState>> rest = [] {
+    std::vector<Column<SteadyState>> out;
+    for (const Column<SteadyState>& c : steady_state_columns()) {
+      if (c.name != "manoeuvre" && c.name != "held" && c.name != "ay" && c.name != "ax" && c.name != "u") {
+        out.push_back(c);
+      }
+    }
+    return out;
+  }();
+  static const Table<SteadyState> state = Table<SteadyState>("g-g envelope state").add(rest);
+  static const Table<R> table = Table<R>("g-g envelope point")
+                                    .add(head)
+                                    .add(state, [](const R& p) { return p.found() ? &p.state : nullptr; }, {"state"})
+                                    .add(tail)
+                                    .labels(Formats::csv);
+  return table;
+}
+
+const Table<GgMetrics>& gg_metrics_table() {
+  using R = GgMetrics;
+  static const std::vector<Column<R>> columns = {
+      {"speed", "m/s", "forward speed", ColumnType::number, [](const R& m) { return m.speed; }},
+      {"area", "m^2/s^4", "area of the envelope in the (ay, ax) plane; empty unless every ray found its limit",
+       ColumnType::optional_number, [](const R& m) { return m.area; }},
+      {"ax_traction", "m/s^2", "the traction limit: the largest ax at ay = 0", ColumnType::optional_number,
+       [](const R& m) { return m.ax_traction; }},
+      {"ax_braking", "m/s^2", "the braking limit: the most negative ax at ay = 0", ColumnType::optional_number,
+       [](const R& m) { return m.ax_braking; }},
+      {"ay_max", "m/s^2", "the largest ay of the envelope", ColumnType::optional_number,
+       [](const R& m) { return m.ay_max; }},
+      {"ax_at_ay_max", "m/s^2", "the ax there", ColumnType::optional_number, [](const R& m) { return m.ax_at_ay_max; }},
+  };
+  static const Table<R> table = Table<R>("g-g envelope metrics").add(columns).labels(Formats::csv);
+  return table;
+}
+
 const Table<SimulationSample>& simulation_table() {
   static const Table<SimulationSample> table = Table<SimulationSample>("simulation sample").add(simulation_columns());
   return table;
@@ -493,7 +559,7 @@ const std::vector<const ColumnTable*>& result_tables() {
   // In the order find_column searches them: a name's first table gives its meaning.
   static const std::vector<const ColumnTable*> tables = {
       &curve_table(), &map_table(),           &simulation_table(),    &metrics,
-      &tyre_table(),  &curve_summary_table(), &solve_failure_table(), &ymd_table(), &ymd_metrics_table(),
+      &tyre_table(),  &curve_summary_table(), &solve_failure_table(), &ymd_table(), &ymd_metrics_table(), &gg_table(), &gg_metrics_table(),
   };
   return tables;
 }

@@ -177,7 +177,11 @@ bool CsvWriter::write_row(const ColumnTable& table, const void* row) {
         at = std::to_chars(at, end, static_cast<long long>(v)).ptr;
         break;
       }
-      case ColumnType::flag: *at++ = f.number(f.column, part) != 0.0 ? '1' : '0'; break;
+      case ColumnType::flag: {  // 1 or 0; empty where it has no value (NaN)
+        const double v = f.number(f.column, part);
+        if (!std::isnan(v)) *at++ = v != 0.0 ? '1' : '0';
+        break;
+      }
     }
   }
   room(1);

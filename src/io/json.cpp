@@ -267,7 +267,15 @@ bool write_row(JsonWriter& json, const ColumnTable& table, const void* row, cons
         }
         break;
       }
-      case ColumnType::flag: json.boolean(f.number(f.column, part) != 0.0); break;
+      case ColumnType::flag: {  // true or false; null where it has no value (NaN)
+        const double v = f.number(f.column, part);
+        if (std::isnan(v)) {
+          json.null();
+        } else {
+          json.boolean(v != 0.0);
+        }
+        break;
+      }
     }
   }
   if (open >= 0 && !absent) json.end_object();

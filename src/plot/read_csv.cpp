@@ -426,4 +426,45 @@ YmdPanel read_ymd_panel(std::string_view text, const std::string& title) {
   return panel;
 }
 
+bool is_gg_csv(std::string_view text) {
+  std::size_t at = 0;
+  const std::vector<std::string> header = csv_header(text, at);
+  auto has = [&](const char* name) { return std::find(header.begin(), header.end(), name) != header.end(); };
+  return has("speed") && has("theta") && has("ay") && has("ax") && has("r") && has("end");
+}
+
+GgPanel read_gg_panel(std::string_view text, const std::string& label) {
+  std::size_t at = 0;
+  const std::vector<std::string> header = csv_header(text, at);
+  if (header.empty()) bad_input("the CSV is empty or its header cannot be read");
+  auto column = [&](const char* name) -> int {
+    const auto it = std::find(header.begin(), header.end(), name);
+    if (it == header.end()) {
+      bad_input(std::string("the CSV has no column \"") + name + "\"; a g-g envelope is `cornering gg`'s CSV");
+    }
+    return static_cast<int>(it - header.begin());
+  };
+  const int c_speed = column("speed"), c_ay = column("ay"), c_ax = column("ax"), c_diff = column("differential"),
+            c_end = column("end");
+  GgPanel panel;
+  CsvRows rows(text, at, header.size());
+  std::vector<std::string> f;
+  while (rows.next(f)) {
+    double u = 0.0;
+    if (!parse_double(f[c_speed], u)) bad_input("CSV row " + std::to_string(rows.row()) + ": speed must be a number");
+    if (panel.curves.empty() || panel.curves.back().speed != u) {
+      if (panel.curves.size() >= PlotLimits::max_curves) bad_input("the CSV holds too many envelopes to draw");
+      panel.curves.push_back(GgCurve{"", u, {}});
+    }
+    if (panel.curves.back().ay_ax.size() >= 1'000'000) bad_input("an envelope of more than 1000000 directions");
+    // Only the car's limits: a ray cut by the model's range or the numerics leaves a gap.
+    const bool limit = f[c_end] == "fold" || f[c_end] == "physical-limit";
+    panel.curves.back().ay_ax.emplace_back(limit ? number_or_nan(f[c_ay]) : NAN, limit ? number_or_nan(f[c_ax]) : NAN);
+    if (panel.label.empty()) panel.label = f[c_diff];
+  }
+  if (panel.curves.empty()) bad_input("the CSV holds no row");
+  if (!label.empty()) panel.label = label;
+  return panel;
+}
+
 }  // namespace cornering

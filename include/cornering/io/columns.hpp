@@ -12,6 +12,7 @@
 #include "cornering/continuation/continuation.hpp"
 #include "cornering/continuation/metrics.hpp"
 #include "cornering/dynamics/simulation.hpp"
+#include "cornering/gg/gg.hpp"
 #include "cornering/io/table.hpp"
 #include "cornering/map/map.hpp"
 #include "cornering/steady_state/steady_state.hpp"
@@ -106,6 +107,12 @@ const Table<MapPoint>& map_table();
 const Table<YmdPoint>& ymd_table();
 /// A row of `cornering ymd --metrics`: the diagram's numbers (YmdMetrics).
 const Table<YmdMetrics>& ymd_metrics_table();
+/// A row of `cornering gg`: speed, theta, ay, ax, r, end, message, the
+/// quasi-steady state at the envelope (empty where the ray found none),
+/// CSV vehicle, differential, tyre.
+const Table<GgPoint>& gg_table();
+/// A row of `cornering gg --metrics`: the envelope's numbers (GgMetrics).
+const Table<GgMetrics>& gg_metrics_table();
 /// A sample of `cornering simulate`: simulation_columns().
 const Table<SimulationSample>& simulation_table();
 /// An evaluation of `cornering tyre`: Fz, kappa, alpha, gamma, Vx, Fx, Fy, Mz, tyre_limit.

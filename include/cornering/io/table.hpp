@@ -28,7 +28,7 @@ enum class ColumnType {
   number,           ///< always a finite number (a row with a non-finite one is not written)
   optional_number,  ///< a number, or empty (CSV) / null (JSON) where not finite
   integer,          ///< a whole number: its digits in CSV (no "1e+06"), a number in JSON
-  flag,             ///< 1 or 0 (CSV), true or false (JSON)
+  flag,             ///< 1 or 0 (CSV), true or false (JSON); empty / null where the value is NaN
 };
 
 /// One column of rows of type Row. Numbers are SI units and radians.

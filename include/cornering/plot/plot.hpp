@@ -213,4 +213,28 @@ void plot_ymd_panels(const std::vector<YmdPanel>& panels, const std::string& out
 void plot_ymd(const Model& model, const YawMomentDiagram& diagram, const std::string& output,
               const PlotOptions& options = {});
 
+struct GgEnvelope;
+/// One g-g envelope to draw: its name in the legend and its points in the
+/// order of their direction (NaN where a ray found nothing).
+struct GgCurve {
+  std::string label;
+  double speed = 0.0;
+  std::vector<std::pair<double, double>> ay_ax;  ///< [m/s^2]
+};
+/// Envelopes to draw in one frame (a file, a car, a differential).
+struct GgPanel {
+  std::string label;
+  std::vector<GgCurve> curves;
+};
+/// The envelopes of `model` as a panel (an empty label: the differential).
+GgPanel gg_panel(const Model& model, const std::vector<GgEnvelope>& envelopes, const std::string& label = "");
+/// Whether a CSV is `cornering gg`'s (its header has speed, theta, ay, ax, r and end).
+bool is_gg_csv(std::string_view csv_text);
+/// A `cornering gg` CSV as a panel; an empty label: its differential. Throws PlotError.
+GgPanel read_gg_panel(std::string_view csv_text, const std::string& label = "");
+/// Draws every envelope of every panel in one frame of the (ay, ax) plane,
+/// equal scales, one colour per envelope: several cars or differentials
+/// overlaid, or a g-g-V diagram (one envelope per speed). Throws PlotError.
+void plot_gg_panels(const std::vector<GgPanel>& panels, const std::string& output, const PlotOptions& options = {});
+
 }  // namespace cornering
