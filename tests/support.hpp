@@ -163,6 +163,10 @@ double residual_norm(const cornering::Model& model, const cornering::SteadyState
 /// Every scaled residual at s from scratch, in the order of the equations
 /// (row 2 is the yaw balance, eq. (2)); empty if s cannot be evaluated.
 std::vector<double> residuals(const cornering::Model& model, const cornering::SteadyState& s);
+/// The same for a quasi-steady state (docs/model.md section 15) in the drive
+/// or, with `braking`, the braking regime (its unknowns from the state's ax,
+/// front slips, T and Tb); empty if s cannot be evaluated.
+std::vector<double> quasi_residuals(const cornering::Model& model, const cornering::SteadyState& s, bool braking);
 
 inline std::string data_file(const std::string& relative) { return std::string(CORNERING_DATA_DIR) + "/" + relative; }
 

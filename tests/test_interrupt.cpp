@@ -127,7 +127,7 @@ TEST_CASE("an interrupted sweep writes every point solved so far and exits 130",
     REQUIRE(csv.rows.size() > 0);
     const int point = csv.column("point");
     const int curve = csv.column("curve");
-    const std::set<std::string> kinds = {"start", "regular", "fold", "end", "stability", "stick", "slip"};
+    const std::set<std::string> kinds = {"start", "regular", "fold", "end", "stability", "stick", "slip"};  // (no brake/drive at ax = 0)
     int last_curve = -1;
     for (std::size_t i = 0; i < csv.rows.size(); ++i) {
       const std::vector<std::string>& row = csv.rows[i];
@@ -143,7 +143,7 @@ TEST_CASE("an interrupted sweep writes every point solved so far and exits 130",
       for (std::size_t k = 0; k < row.size(); ++k) {
         if (header[k] == "manoeuvre" || header[k] == "point" || header[k] == "understeer_gradient" ||
             header[k] == "wn" || header[k] == "zeta" || header[k] == "eig_max_re" || header[k] == "clutch" ||
-            header[k] == "tyre_limit" || header[k] == "vehicle" || header[k] == "differential" || header[k] == "tyre") {
+            header[k] == "tyre_limit" || header[k] == "regime" || header[k] == "vehicle" || header[k] == "differential" || header[k] == "tyre") {
           continue;  // text, or empty where not defined
         }
         CAPTURE(header[k], row[k]);

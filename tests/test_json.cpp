@@ -222,9 +222,11 @@ void check_rows_match(const test::Csv& csv, const Json& rows) {
       INFO("row " << i << ", column " << name << ": CSV " << field);
       CHECK(row.members[c].first == name);  // the same order too
       const Json& v = row.at(name);
-      if (name == "manoeuvre" || name == "clutch" || name == "tyre_limit") {  // the text columns
+      if (name == "manoeuvre" || name == "clutch" || name == "tyre_limit" || name == "regime") {  // the text columns
         REQUIRE(v.type == Json::Type::string);
         CHECK(v.text == field);
+      } else if (name == "stable" && field.empty()) {  // a quasi-steady state: not judged
+        CHECK(v.type == Json::Type::null);
       } else if (name == "stable") {
         REQUIRE(v.type == Json::Type::boolean);
         CHECK(v.boolean == (field == "1"));
@@ -351,7 +353,9 @@ TEST_CASE("json: a steady state has the CSV's columns as members", "[json]") {
   REQUIRE(cornering::write_row(one, cornering::steady_state_table(), r.state));
   const Json v = parse_json(one.text());
   const std::vector<std::string> columns = cornering::steady_state_table().names();
-  REQUIRE(columns.size() == 29);  // manoeuvre, 20 numbers, T, Td, clutch, tyre_limit, stable, eig_max_re, wn, zeta
+  // manoeuvre, 20 numbers, T, Td, clutch, tyre_limit, stable, eig_max_re, wn, zeta, then the quasi-steady
+  // model's ax, Tb, kappa11, kappa12, Fx11, Fx12, regime
+  REQUIRE(columns.size() == 36);
   REQUIRE(v.members.size() == columns.size());
   for (std::size_t i = 0; i < columns.size(); ++i) CHECK(v.members[i].first == columns[i]);
   CHECK(v.at("manoeuvre").text == "steer");

@@ -39,8 +39,8 @@ TEST_CASE("library: every public enum goes to its name and back", "[library]") {
   round_trip<StabilityCriterion>(2);
   round_trip<ManoeuvreKind>(3);
   round_trip<SolveStatus>(7);
-  round_trip<Feasibility::Code>(5);
-  round_trip<PointKind>(7);
+  round_trip<Feasibility::Code>(6);
+  round_trip<PointKind>(9);
   round_trip<StopReason>(14);
   round_trip<BranchParameter>(2);
   round_trip<MapPlane>(4);

@@ -280,12 +280,12 @@ TEST_CASE("cornering map: CSV rows, the same nodes for --jobs 1 and 2, shards th
   REQUIRE(run({"--jobs", "2", "-o", dir.file("b.csv")}).exit_code == 0);
   const std::string a = test::read_file(dir.file("a.csv"));
   CHECK(a == test::read_file(dir.file("b.csv")));
-  // 42 nodes, then the curves; every row has the header's 45 fields.
+  // 42 nodes, then the curves; every row has the header's 52 fields.
   const test::Csv csv = test::parse_csv(a);
-  CHECK(csv.header.size() == 45);
+  CHECK(csv.header.size() == 52);
   std::size_t nodes = 0, folds = 0, stability = 0;
   for (const auto& row : csv.rows) {
-    CHECK(row.size() == 45);
+    CHECK(row.size() == 52);
     nodes += row[0] == "node";
     folds += row[0] == "fold";
     stability += row[0] == "stability";
