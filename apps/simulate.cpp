@@ -29,14 +29,8 @@ struct SimulateArgs {
 
 constexpr double kDefaultAyStart = 0.5;   // [m/s^2]
 constexpr double kMaxTime = 1e5;          // [s], SimulationOptions' bound
-constexpr double kStepMaxTime = 5.0;      // [s], a step's default run
 constexpr double kMinStepTime = 1e-3, kMaxStepTime = 1.0;  // [s], --step-time
 constexpr double kMaxSamples = 1e7;
-
-/// A ramp's default length: long enough for the ramp to pass the tyres'
-/// limit with a margin (15 m/s^2 of ay, and 10 s), but never beyond the time
-/// bound: a very slow ramp is cut there (and ends on time, exit 0).
-double default_ramp_time(double rate) { return std::min(15.0 / rate + 10.0, kMaxTime); }
 
 /// The points of a run for the cross-plot, bounded whatever its length: at
 /// most kEven evenly spaced samples (when full, every other one is dropped
@@ -169,8 +163,8 @@ SimulationOptions simulation_options(const SimulateArgs& args, const Manoeuvre& 
       }
       o.step_from_ay = *args.step_from_ay;
     }
-    o.max_time = kStepMaxTime;
-    o.output_interval = 0.002;
+    o.max_time = default_max_time(o.test, o.ramp_ay);
+    o.output_interval = default_output_interval(o.test);
   } else {
     if (args.step_time) {
       throw Failure(kUsageError, "--step-time is the rise time of --step-steer-deg's steer; --ramp-ay has none");
@@ -205,7 +199,7 @@ SimulationOptions simulation_options(const SimulateArgs& args, const Manoeuvre& 
                                                     : format_short(kDefaultAyStart) + " m/s^2 (--ay-start's default)") +
                                      ": the ramp starts there and |ay| only grows");
     }
-    o.max_time = default_ramp_time(o.ramp_ay);
+    o.max_time = default_max_time(o.test, o.ramp_ay);
   }
   if (args.ay_end) {
     if (!(*args.ay_end > 0.0)) {

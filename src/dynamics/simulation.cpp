@@ -46,6 +46,13 @@ bool SimulationResult::complete() const {
          stop == SimulationStop::loss_of_control;
 }
 
+double default_max_time(SimulationTest test, double ramp_ay) {
+  if (test == SimulationTest::step_steer) return 5.0;
+  return std::min(15.0 / ramp_ay + 10.0, 1e5);
+}
+
+double default_output_interval(SimulationTest test) { return test == SimulationTest::step_steer ? 0.002 : 0.05; }
+
 std::string SimulationOptions::invalid_reason() const {
   auto positive = [](double x) { return x > 0.0 && std::isfinite(x); };
   switch (test) {

@@ -78,6 +78,15 @@ struct SimulationOptions {
   std::string invalid_reason() const;
 };
 
+/// The length of a test that `cornering simulate` (and the Python module)
+/// runs when none is given [s]: a ramp long enough to pass the tyres' limit
+/// with a margin (15 m/s^2 of ay at `ramp_ay`, and 10 s), never beyond 1e5 s
+/// (a very slow ramp is cut there); a step steer 5 s.
+double default_max_time(SimulationTest test, double ramp_ay);
+/// The time between samples when none is given [s]: 0.002 for a step steer
+/// (its response time is tens of milliseconds), else 0.05.
+double default_output_interval(SimulationTest test);
+
 /// One sample of a run. SI units and radians.
 struct SimulationSample {
   double t = 0.0;          ///< time [s]
