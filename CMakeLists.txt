@@ -14,6 +14,9 @@ endif()
 option(CORNERING_BUILD_TESTS "Build the Catch2 test suite" ON)
 option(CORNERING_BUILD_BENCHMARKS "Build the Google Benchmark programs in bench/" ON)
 option(CORNERING_BUILD_EXAMPLES "Build the programs in examples/ with the project" ON)
+# The Python package `cornering` (python/): built when Python 3 with numpy and
+# pybind11 are found, skipped with a message otherwise (cmake/CorneringPython.cmake).
+option(CORNERING_BUILD_PYTHON "Build the Python module (pybind11) when Python and pybind11 are found" ON)
 option(CORNERING_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 # The libFuzzer targets in fuzz/ need clang: CXX=clang++ cmake -DCORNERING_BUILD_FUZZERS=ON ...
 # They instrument the whole build for coverage and imply CORNERING_SANITIZE.
@@ -42,6 +45,10 @@ find_package(Threads REQUIRED)
 
 add_subdirectory(src)
 add_subdirectory(apps)
+include(cmake/CorneringPython.cmake)
+if(CORNERING_PYTHON)
+  add_subdirectory(python)
+endif()
 if(CORNERING_BUILD_FUZZERS)
   add_subdirectory(fuzz)
 endif()
