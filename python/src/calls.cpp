@@ -105,6 +105,9 @@ struct SolveWork {
   std::vector<std::vector<double>> values;        // per variant: the varied keys' values
 };
 
+void fill_solve(const SolveWork& work, const std::vector<Manoeuvre>& mans, const std::vector<double>& ay,
+                const std::vector<std::string>& keys, ColumnArrays& rows, ColumnArrays& failures);
+
 py::dict solve(const PyVehicle& v, const ModelChoices& choices, const std::string& kind,
                const std::vector<double>& held, const std::vector<double>& ay, const std::vector<std::string>& vary,
                int jobs) {
@@ -117,7 +120,9 @@ py::dict solve(const PyVehicle& v, const ModelChoices& choices, const std::strin
     }
   }
   const Study study = make_study(vary);
-  const SolveWork work = run_released([&](const std::atomic<bool>& cancel) {
+  ColumnArrays rows(solve_table(), study.keys);
+  ColumnArrays failures(solve_failure_table(), study.keys, Formats::json);
+  run_released([&](const std::atomic<bool>& cancel) {
     SolveWork w;
     w.answers.resize(study.design.size());
     w.values.resize(study.design.size());
@@ -132,12 +137,20 @@ py::dict solve(const PyVehicle& v, const ModelChoices& choices, const std::strin
         w.answers[i].insert(w.answers[i].end(), r.begin(), r.end());
       }
     });
-    return w;
+    if (cancel.load()) return false;
+    fill_solve(w, mans, ay, study.keys, rows, failures);
+    return true;
   });
-  ColumnArrays rows(solve_table(), study.keys);
-  ColumnArrays failures(solve_failure_table(), study.keys, Formats::json);
+  py::dict out = table_result(rows);
+  out["failures"] = failures.to_python();
+  return out;
+}
+
+/// The rows of a solve and the requests that gave none, as `cornering solve` counts them.
+void fill_solve(const SolveWork& work, const std::vector<Manoeuvre>& mans, const std::vector<double>& ay,
+                const std::vector<std::string>& keys, ColumnArrays& rows, ColumnArrays& failures) {
   RowContext context;
-  context.keys = study.keys;
+  context.keys = keys;
   for (std::size_t i = 0; i < work.answers.size(); ++i) {
     context.values = work.values[i];
     for (std::size_t j = 0; j < work.answers[i].size(); ++j) {
@@ -153,9 +166,6 @@ py::dict solve(const PyVehicle& v, const ModelChoices& choices, const std::strin
       }
     }
   }
-  py::dict out = table_result(rows);
-  out["failures"] = failures.to_python();
-  return out;
 }
 
 // ---- sweep and metrics ---------------------------------------------------
@@ -208,7 +218,10 @@ std::vector<CurveWork> trace_curves(const PyVehicle& v, const ModelOptions& opti
     }
     CurveWork& c = curves[id];
     w.tracer->trace(mans[id % mans.size()], c.curve);
-    if (at_ay) c.metrics = curve_metrics(*w.tracer, c.curve, *at_ay);
+    if (at_ay) {  // the metrics keep what they need: the points go (a study of thousands of curves)
+      c.metrics = curve_metrics(*w.tracer, c.curve, *at_ay);
+      c.curve = Curve{};
+    }
     c.variant = i;
     c.context = w.context;
     c.speeds = w.speeds;
@@ -224,17 +237,20 @@ py::dict sweep(const PyVehicle& v, const ModelChoices& choices, const std::strin
   const std::vector<Manoeuvre> mans = manoeuvres(kind, held, options.range);
   if (ay_max && !std::isfinite(*ay_max)) throw OptionsError("ay_max must be a finite number");
   const Study study = make_study(vary);
-  const std::vector<CurveWork> curves = run_released([&](const std::atomic<bool>& cancel) {
-    return trace_curves(v, options, study, mans, ay_max, jobs, nullptr, cancel);
-  });
+  // The arrays are filled without the GIL too: only making them Python objects needs it.
   ColumnArrays points(curve_table(), study.keys);
   ColumnArrays summaries(curve_summary_table(), study.keys, Formats::json);
-  for (std::size_t id = 0; id < curves.size(); ++id) {
-    const CurveWork& c = curves[id];
-    const int curve_id = static_cast<int>(id);
-    for (const CurvePoint& p : c.curve.points) points.add(curve_table(), CurveRow{curve_id, &p}, *c.context);
-    summaries.add(curve_summary_table(), CurveSummary{curve_id, &c.curve}, *c.context);
-  }
+  run_released([&](const std::atomic<bool>& cancel) {
+    const std::vector<CurveWork> curves = trace_curves(v, options, study, mans, ay_max, jobs, nullptr, cancel);
+    if (cancel.load()) return false;
+    for (std::size_t id = 0; id < curves.size(); ++id) {
+      const CurveWork& c = curves[id];
+      const int curve_id = static_cast<int>(id);
+      for (const CurvePoint& p : c.curve.points) points.add(curve_table(), CurveRow{curve_id, &p}, *c.context);
+      summaries.add(curve_summary_table(), CurveSummary{curve_id, &c.curve}, *c.context);
+    }
+    return true;
+  });
   py::dict out = table_result(points);
   out["curves"] = summaries.to_python();
   return out;
@@ -260,16 +276,17 @@ py::dict metrics(const PyVehicle& v, const ModelChoices& choices, const std::str
     labels.push_back(label);
   }
   const Study study = make_study(vary);
-  const std::vector<CurveWork> curves = run_released([&](const std::atomic<bool>& cancel) {
-    return trace_curves(v, options, study, mans, ay_max, jobs, &at_ay, cancel);
-  });
   const Table<MetricsRow> table = metrics_table(labels);
   ColumnArrays rows(table, study.keys);
-  for (std::size_t id = 0; id < curves.size(); ++id) {
-    const CurveWork& c = curves[id];
-    RowContext context = *c.context;
-    rows.add(table, MetricsRow(static_cast<long long>(id), c.metrics, *c.speeds, c.gravity), context);
-  }
+  run_released([&](const std::atomic<bool>& cancel) {
+    const std::vector<CurveWork> curves = trace_curves(v, options, study, mans, ay_max, jobs, &at_ay, cancel);
+    if (cancel.load()) return false;
+    for (std::size_t id = 0; id < curves.size(); ++id) {
+      const CurveWork& c = curves[id];
+      rows.add(table, MetricsRow(static_cast<long long>(id), c.metrics, *c.speeds, c.gravity), *c.context);
+    }
+    return true;
+  });
   return table_result(rows);
 }
 
@@ -291,6 +308,7 @@ py::dict map(const PyVehicle& v, const ModelChoices& choices, const std::string&
     std::vector<std::vector<MapPoint>> lines;
     MapBoundaries boundaries;
   };
+  ColumnArrays rows(map_table(), {});
   const MapWork work = run_released([&](const std::atomic<bool>& cancel) {
     MapOptions mo;
     mo.continuation.cancel = &cancel;
@@ -306,19 +324,19 @@ py::dict map(const PyVehicle& v, const ModelChoices& choices, const std::string&
       b->line(grid, j, w.lines[j]);
     });
     if (!no_curves && !cancel.load()) w.boundaries = MapBuilder(model, mo).boundaries(grid);
+    RowContext context;
+    context.labels = model_labels(model);
+    for (const std::vector<MapPoint>& line : w.lines) {
+      for (const MapPoint& p : line) {
+        if (p.status != MapStatus::interrupted) rows.add(map_table(), p, context);  // never attempted
+      }
+    }
+    for (const auto* curve : {&w.boundaries.fold, &w.boundaries.stability, &w.boundaries.edge}) {
+      for (const MapPoint& p : *curve) rows.add(map_table(), p, context);
+    }
+    w.lines.clear();
     return w;
   });
-  ColumnArrays rows(map_table(), {});
-  RowContext context;
-  context.labels = model_labels(model);
-  for (const std::vector<MapPoint>& line : work.lines) {
-    for (const MapPoint& p : line) {
-      if (p.status != MapStatus::interrupted) rows.add(map_table(), p, context);
-    }
-  }
-  for (const auto* curve : {&work.boundaries.fold, &work.boundaries.stability, &work.boundaries.edge}) {
-    for (const MapPoint& p : *curve) rows.add(map_table(), p, context);
-  }
   py::dict out = table_result(rows);
   out["plane"] = std::string(to_string(grid.plane));
   out["fold_note"] = work.boundaries.fold_note;
@@ -367,13 +385,15 @@ py::dict simulate_run(const PyVehicle& v, const ModelChoices& choices, const std
   }
   if (const std::string why = o.invalid_reason(); !why.empty()) throw OptionsError(why);
   const Model model(v.vehicle, options);
+  ColumnArrays rows(simulation_table(), {});
   const SimulationResult run = run_released([&](const std::atomic<bool>& cancel) {
     SimulationOptions with_cancel = o;
     with_cancel.cancel = &cancel;
-    return simulate(model, with_cancel);
+    SimulationResult r = simulate(model, with_cancel);
+    for (const SimulationSample& s : r.samples) rows.add(simulation_table(), s, RowContext{});
+    r.samples.clear();
+    return r;
   });
-  ColumnArrays rows(simulation_table(), {});
-  for (const SimulationSample& s : run.samples) rows.add(simulation_table(), s, RowContext{});
   py::dict out = table_result(rows);
   out["stop"] = std::string(to_string(run.stop));
   out["message"] = run.message;
@@ -464,25 +484,22 @@ py::dict tyre(const std::optional<std::string>& tir, const PyVehicle* v, const s
                        static_cast<double>(kappa.size());
   if (total > 1e6) throw OptionsError("the lists ask for " + format_short(total) + " evaluations; at most 1000000");
   // Every combination; kappa varies fastest, then alpha, gamma, Vx and the load (as the CLI).
-  const std::vector<TyreEvaluation> evaluations = run_released([&](const std::atomic<bool>& cancel) {
-    std::vector<TyreEvaluation> out;
-    out.reserve(static_cast<std::size_t>(total));
+  ColumnArrays rows(tyre_table(), {});
+  run_released([&](const std::atomic<bool>& cancel) {
     for (double f : loads) {
       for (double s : speeds) {
         for (double g : gamma) {
           for (double a : alpha) {
             for (double k : kappa) {
-              if (cancel.load()) return out;
-              out.push_back(evaluate_tyre(spec, f, k, a, g, s));
+              if (cancel.load()) return false;
+              rows.add(tyre_table(), evaluate_tyre(spec, f, k, a, g, s), RowContext{});
             }
           }
         }
       }
     }
-    return out;
+    return true;
   });
-  ColumnArrays rows(tyre_table(), {});
-  for (const TyreEvaluation& e : evaluations) rows.add(tyre_table(), e, RowContext{});
   py::dict out = table_result(rows);
   out["warning"] = spec.combined_slip_warning();
   return out;
