@@ -72,6 +72,14 @@ echo "- whole process with the CSV (\`sweep -o FILE\`, $(($(wc -c < "$tmp/s30.cs
      "$(cat "$tmp/csv_range")), $csv_pp us per point after start-up, $(echo "scale=2; $csv_pp / $inproc" | bc)x in-process"
 echo
 
+echo "## The same 30 curves from Python (bench/python_sweep.py: interleaved with BM_Sweep30 in one run)"
+if [ -d "$build/python/cornering" ] && [ -x /usr/bin/python3 ]; then
+  PYTHONPATH="$build/python" /usr/bin/python3 "$(dirname "$0")/python_sweep.py" "$bench" | tail -n +2
+else
+  echo "- no Python module in $build (pybind11-dev, python3-dev, python3-numpy)"
+fi
+echo
+
 echo "## Parameter study: 200 variants x 3 curves (wall time, median of 3 runs)"
 study=(sweep --speed 10,20,30 --vary body.mass=1000:1500:200)
 for j in 1 2; do

@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <memory>
 #include <vector>
 
@@ -91,7 +92,7 @@ std::vector<Manoeuvre> manoeuvres(const std::string& kind, const std::vector<dou
   return out;
 }
 
-py::dict table_result(const ColumnArrays& columns) {
+py::dict table_result(ColumnArrays& columns) {
   py::dict d;
   d["columns"] = columns.to_python();
   d["dropped"] = columns.dropped();
@@ -190,11 +191,17 @@ struct CurveWorker {
   double gravity = 9.81;
 };
 
-std::vector<CurveWork> trace_curves(const PyVehicle& v, const ModelOptions& options, const Study& study,
-                                    const std::vector<Manoeuvre>& mans, std::optional<double> ay_max, int jobs,
-                                    const std::vector<double>* at_ay, const std::atomic<bool>& cancel) {
+/// Traces every curve (variant i, manoeuvre m: curve id i * mans.size() + m)
+/// and hands each to done(id, curve) in curve order, as it is finished. As
+/// the CLI's sweep, the curves in flight sit in a ring of slots whose storage
+/// is reused: no curve's points are kept after done(), and no fresh memory
+/// is faulted in for each curve.
+void trace_curves(const PyVehicle& v, const ModelOptions& options, const Study& study,
+                  const std::vector<Manoeuvre>& mans, std::optional<double> ay_max, int jobs,
+                  const std::vector<double>* at_ay, const std::atomic<bool>& cancel,
+                  const std::function<void(std::size_t, const CurveWork&)>& done) {
   const std::size_t n = study.design.size() * mans.size();
-  std::vector<CurveWork> curves(n);
+  std::vector<CurveWork> curves(in_flight_limit(jobs));
   std::vector<CurveWorker> workers(static_cast<std::size_t>(jobs > 0 ? jobs : default_jobs()));
   parallel_for(n, jobs, [&](std::size_t id, int index) {
     if (cancel.load()) return;
@@ -216,18 +223,16 @@ std::vector<CurveWork> trace_curves(const PyVehicle& v, const ModelOptions& opti
       w.tracer = std::make_unique<CurveTracer>(model, o);
       w.variant = i;
     }
-    CurveWork& c = curves[id];
+    CurveWork& c = curves[id % curves.size()];
     w.tracer->trace(mans[id % mans.size()], c.curve);
-    if (at_ay) {  // the metrics keep what they need: the points go (a study of thousands of curves)
-      c.metrics = curve_metrics(*w.tracer, c.curve, *at_ay);
-      c.curve = Curve{};
-    }
+    if (at_ay) c.metrics = curve_metrics(*w.tracer, c.curve, *at_ay);
     c.variant = i;
     c.context = w.context;
     c.speeds = w.speeds;
     c.gravity = w.gravity;
+  }, [&](std::size_t id) {
+    if (!cancel.load()) done(id, curves[id % curves.size()]);
   });
-  return curves;
 }
 
 py::dict sweep(const PyVehicle& v, const ModelChoices& choices, const std::string& kind,
@@ -241,15 +246,15 @@ py::dict sweep(const PyVehicle& v, const ModelChoices& choices, const std::strin
   ColumnArrays points(curve_table(), study.keys);
   ColumnArrays summaries(curve_summary_table(), study.keys, Formats::json);
   run_released([&](const std::atomic<bool>& cancel) {
-    const std::vector<CurveWork> curves = trace_curves(v, options, study, mans, ay_max, jobs, nullptr, cancel);
-    if (cancel.load()) return false;
-    for (std::size_t id = 0; id < curves.size(); ++id) {
-      const CurveWork& c = curves[id];
+    const std::size_t n = study.design.size() * mans.size();
+    trace_curves(v, options, study, mans, ay_max, jobs, nullptr, cancel, [&](std::size_t id, const CurveWork& c) {
       const int curve_id = static_cast<int>(id);
+      // Room for the whole run as the first curve suggests: the columns grow once, not by doubling.
+      if (id == 0) points.reserve(c.curve.points.size() * n + c.curve.points.size() * n / 4);
       for (const CurvePoint& p : c.curve.points) points.add(curve_table(), CurveRow{curve_id, &p}, *c.context);
       summaries.add(curve_summary_table(), CurveSummary{curve_id, &c.curve}, *c.context);
-    }
-    return true;
+    });
+    return !cancel.load();
   });
   py::dict out = table_result(points);
   out["curves"] = summaries.to_python();
@@ -279,13 +284,10 @@ py::dict metrics(const PyVehicle& v, const ModelChoices& choices, const std::str
   const Table<MetricsRow> table = metrics_table(labels);
   ColumnArrays rows(table, study.keys);
   run_released([&](const std::atomic<bool>& cancel) {
-    const std::vector<CurveWork> curves = trace_curves(v, options, study, mans, ay_max, jobs, &at_ay, cancel);
-    if (cancel.load()) return false;
-    for (std::size_t id = 0; id < curves.size(); ++id) {
-      const CurveWork& c = curves[id];
+    trace_curves(v, options, study, mans, ay_max, jobs, &at_ay, cancel, [&](std::size_t id, const CurveWork& c) {
       rows.add(table, MetricsRow(static_cast<long long>(id), c.metrics, *c.speeds, c.gravity), *c.context);
-    }
-    return true;
+    });
+    return !cancel.load();
   });
   return table_result(rows);
 }

@@ -4,6 +4,7 @@
 
 #include <pybind11/numpy.h>
 
+#include <algorithm>
 #include <cmath>
 #include <unordered_map>
 
@@ -36,6 +37,30 @@ ColumnArrays::ColumnArrays(const ColumnTable& table, const std::vector<std::stri
   }
 }
 
+void ColumnArrays::reserve(std::size_t rows) {
+  for (Values& c : columns_) {
+    (c.info.type == ColumnType::text ? static_cast<void>(c.codes.reserve(rows)) : c.numbers.reserve(rows));
+    c.present.reserve(rows);
+  }
+}
+
+namespace {
+
+/// The code of `word` in column `c`, added to its words when new.
+std::uint32_t code_of(std::string_view word, std::vector<std::string>& words,
+                      std::unordered_map<std::string, std::uint32_t>& codes, std::uint32_t last) {
+  if (last < words.size() && words[last] == word) return last;  // a run of the same word (a curve's labels)
+  std::string key(word);
+  const auto it = codes.find(key);
+  if (it != codes.end()) return it->second;
+  const auto code = static_cast<std::uint32_t>(words.size());
+  words.push_back(key);
+  codes.emplace(std::move(key), code);
+  return code;
+}
+
+}  // namespace
+
 bool ColumnArrays::add_row(const ColumnTable& table, const void* row, const RowContext& context) {
   parts_.resize(table.parts().size());
   table.resolve(row, parts_.data());
@@ -60,15 +85,17 @@ bool ColumnArrays::add_row(const ColumnTable& table, const void* row, const RowC
       c.any_missing = c.any_missing || !given;
       continue;
     }
+    const std::uint32_t last = c.codes.empty() ? 0 : c.codes.back();
     if (c.field->source == Source::label) {
-      c.texts.push_back(*labels[c.field->index]);
+      c.codes.push_back(code_of(*labels[c.field->index], c.words, c.word_codes, last));
       c.present.push_back(1);
       continue;
     }
     const void* part = parts_[c.field->part];
     bool present = part != nullptr;
     if (c.info.type == ColumnType::text) {
-      c.texts.emplace_back(present ? c.field->text(c.field->column, part) : std::string_view());
+      const std::string_view word = present ? c.field->text(c.field->column, part) : std::string_view();
+      c.codes.push_back(code_of(word, c.words, c.word_codes, last));
     } else {
       const double x = present ? c.field->number(c.field->column, part) : 0.0;
       if (c.info.type == ColumnType::optional_number && !std::isfinite(x)) present = false;
@@ -83,16 +110,24 @@ bool ColumnArrays::add_row(const ColumnTable& table, const void* row, const RowC
 
 namespace {
 
-py::object text_array(const std::vector<std::string>& texts) {
-  // The few distinct words of a column (kind, labels) become one str each.
-  std::unordered_map<std::string, py::str> words;
-  py::list items(texts.size());
-  for (std::size_t i = 0; i < texts.size(); ++i) {
-    auto it = words.find(texts[i]);
-    if (it == words.end()) it = words.emplace(texts[i], py::str(texts[i])).first;
-    items[i] = it->second;
-  }
-  return py::module_::import("numpy").attr("array")(items, py::arg("dtype") = py::str("str"));
+/// The words of a text column as a numpy str array: its distinct words one
+/// str each, then numpy's take() by the rows' codes.
+py::object text_array(const std::vector<std::uint32_t>& codes, const std::vector<std::string>& words) {
+  py::module_ numpy = py::module_::import("numpy");
+  py::list distinct;
+  for (const std::string& w : words) distinct.append(py::str(w));
+  if (words.empty()) distinct.append(py::str(""));
+  py::object vocabulary = numpy.attr("array")(distinct, py::arg("dtype") = py::str("str"));
+  py::array_t<std::uint32_t> index(static_cast<py::ssize_t>(codes.size()));
+  std::copy(codes.begin(), codes.end(), index.mutable_data());
+  return vocabulary.attr("take")(index);
+}
+
+/// The column's doubles as a numpy array that owns them: moved, not copied.
+py::array_t<double> owned_array(std::vector<double>& numbers) {
+  auto* owned = new std::vector<double>(std::move(numbers));
+  py::capsule free_when_done(owned, [](void* p) { delete static_cast<std::vector<double>*>(p); });
+  return py::array_t<double>(static_cast<py::ssize_t>(owned->size()), owned->data(), free_when_done);
 }
 
 template <class T>
@@ -105,13 +140,13 @@ py::array_t<T> numeric_array(const std::vector<double>& numbers) {
 
 }  // namespace
 
-py::list ColumnArrays::to_python() const {
+py::list ColumnArrays::to_python() {
   py::list out;
   py::object masked = py::module_::import("numpy.ma").attr("masked_array");
-  for (const Values& c : columns_) {
+  for (Values& c : columns_) {
     py::object values;
     switch (c.info.type) {
-      case ColumnType::text: values = text_array(c.texts); break;
+      case ColumnType::text: values = text_array(c.codes, c.words); break;
       case ColumnType::integer: values = numeric_array<long long>(c.numbers); break;
       case ColumnType::flag: {
         py::array_t<bool> a(static_cast<py::ssize_t>(c.numbers.size()));
@@ -121,7 +156,7 @@ py::list ColumnArrays::to_python() const {
         break;
       }
       case ColumnType::number:
-      case ColumnType::optional_number: values = numeric_array<double>(c.numbers); break;
+      case ColumnType::optional_number: values = owned_array(c.numbers); break;
     }
     // A column that can be empty in the CSV is masked there (always so for
     // an optional number, so that its type does not depend on the data).

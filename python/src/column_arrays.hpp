@@ -18,7 +18,9 @@
 #include <pybind11/pybind11.h>
 
 #include <cstddef>
+#include <cstdint>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 namespace cornering::python {
@@ -37,11 +39,15 @@ class ColumnArrays {
     return add_row(table, &row, context);
   }
 
+  /// Room for `rows` rows in every column (no reallocation, no copy, up to there).
+  void reserve(std::size_t rows);
+
   std::size_t rows() const { return rows_; }
   std::size_t dropped() const { return dropped_; }
 
   /// [(name, unit, meaning, type, array)] in column order; needs the GIL.
-  pybind11::list to_python() const;
+  /// The numbers move into the arrays: call it once.
+  pybind11::list to_python();
 
  private:
   struct Values {
@@ -49,7 +55,11 @@ class ColumnArrays {
     const ColumnTable::Field* field = nullptr;  ///< nullptr: a varied key's column
     std::size_t key = 0;                        ///< which varied key
     std::vector<double> numbers;
-    std::vector<std::string> texts;
+    /// A text column's values: each row's word as its index in `words`,
+    /// the column's distinct words (a few: kind, labels, stop reasons).
+    std::vector<std::uint32_t> codes;
+    std::vector<std::string> words;
+    std::unordered_map<std::string, std::uint32_t> word_codes;
     std::vector<char> present;  ///< 0 where the CSV field is empty
     bool any_missing = false;
   };
