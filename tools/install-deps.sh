@@ -1,9 +1,11 @@
 #!/bin/sh
-# Installs the Debian 12 packages cornering builds, tests and plots with.
+# Installs the Debian 12 packages cornering builds, tests and plots with (and
+# its Python module: pybind11, numpy, pytest, matplotlib).
 # Nothing is downloaded but Debian's own packages. Uses sudo when not root.
 set -eu
 packages="cmake make g++ libeigen3-dev libsundials-dev libcli11-dev catch2 libtomlplusplus-dev
-          libbenchmark-dev gnuplot-nox pkgconf parallel"
+          libbenchmark-dev gnuplot-nox pkgconf parallel
+          pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib"
 if [ "$(id -u)" -ne 0 ]; then
   as_root=sudo
 else
