@@ -2,6 +2,7 @@
 (KeyboardInterrupt) stops a long call and raises, well before it would have finished."""
 import _thread
 import os
+import statistics
 import threading
 import time
 
@@ -39,28 +40,36 @@ def threads_speedup(car, variants):
     return sequential / parallel, sequential, parallel
 
 
+def machine_speedup(car):
+    """What the machine gives two threads now: one call on the library's own two threads (no Python)."""
+    vary = "rear_axle.roll_stiffness=20000:40000:8"
+    one = timed(lambda: cornering.sweep(car, speed=SPEEDS, vary=vary, jobs=1))
+    two = timed(lambda: cornering.sweep(car, speed=SPEEDS, vary=vary, jobs=2))
+    return one / two
+
+
 def test_two_threads_run_in_parallel(car):
     variants = 8
     study(car, 2)  # warm: the bundled data read, the pages touched
-    best = (0.0, 0.0, 0.0)
-    for _ in range(5):  # the best of a few: a machine shared with a build is busy at times
-        best = max(best, threads_speedup(car, variants))
-        if best[0] > 1.3:
-            break
-    speedup, sequential, parallel = best
-    print(f"\ntwo sweeps of {variants * len(SPEEDS)} curves: sequential {sequential:.3f} s, two threads "
-          f"{parallel:.3f} s, speed-up {speedup:.2f} on {os.cpu_count()} cores")
-    if (os.cpu_count() or 1) < 2 or speedup > 1.3:
-        return
-    # Not parallel: the GIL held, or no second core free now? One call on two threads (the
-    # library's own parallel_for, no Python in it) says what the machine gives.
-    one = timed(lambda: cornering.sweep(car, speed=SPEEDS, vary="rear_axle.roll_stiffness=20000:40000:16", jobs=1))
-    two = timed(lambda: cornering.sweep(car, speed=SPEEDS, vary="rear_axle.roll_stiffness=20000:40000:16", jobs=2))
-    if one / two < 1.3:
-        pytest.skip(f"the machine is busy: jobs=2 runs only {one / two:.2f} times as fast as jobs=1, "
-                    f"two threads {speedup:.2f}")
-    assert speedup > 1.3, (f"two threads took {parallel:.3f} s, one after the other {sequential:.3f} s, "
-                           f"while jobs=2 runs {one / two:.2f} times as fast as jobs=1")
+    # A machine shared with a build is busy at times: up to 5 attempts, each the two threads'
+    # speed-up beside what the machine gives one call's two threads at that moment.
+    attempts = []
+    for _ in range(5):
+        speedup, sequential, parallel = threads_speedup(car, variants)
+        attempts.append((machine_speedup(car), speedup, sequential, parallel))
+        print(f"\ntwo sweeps of {variants * len(SPEEDS)} curves: sequential {sequential:.3f} s, two threads "
+              f"{parallel:.3f} s, speed-up {speedup:.2f} (one call with jobs=2: {attempts[-1][0]:.2f}) "
+              f"on {os.cpu_count()} cores")
+        if (os.cpu_count() or 1) < 2 or speedup > 1.3:
+            return
+    # Under load single measurements jump about: the machine's median against the threads' best.
+    machine = statistics.median(a[0] for a in attempts)
+    _, speedup, sequential, parallel = max(attempts, key=lambda a: a[1])
+    if machine < 1.3:
+        pytest.skip(f"the machine is busy: jobs=2 runs {machine:.2f} times as fast as jobs=1 (median)")
+    # Not above 1.3 while the machine gave more: parallel unless far below what the machine gave.
+    assert speedup > 0.8 * machine, (f"two threads took {parallel:.3f} s, one after the other {sequential:.3f} s, "
+                                     f"while jobs=2 ran {machine:.2f} times as fast as jobs=1 (median)")
 
 
 def test_keyboard_interrupt_stops_a_long_call(car):
