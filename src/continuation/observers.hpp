@@ -411,7 +411,8 @@ class RangeObserver {
   /// True when a reported state lies within the model's range.
   static bool within(const ModelRange& range, const SteadyState& s) {
     return std::abs(s.beta) <= range.max_abs_beta && std::abs(s.delta) <= range.max_abs_delta &&
-           std::max(std::abs(s.xi21), std::abs(s.xi22)) <= range.max_abs_xi && s.u <= range.max_speed;
+           std::max({std::abs(s.xi21), std::abs(s.xi22), std::abs(s.kappa11), std::abs(s.kappa12)}) <= range.max_abs_xi &&
+           s.u <= range.max_speed;
   }
 
   /// The bound of the model's range the state at y is outside of, if any,
@@ -436,6 +437,9 @@ class RangeObserver {
     }
     const double xi = std::max(std::abs(k.xi21), std::abs(k.xi22));
     if (xi > range.max_abs_xi) return stop(StopReason::xi_bound, "|xi|", xi, range.max_abs_xi, "");
+    // The front wheels' slips of the quasi-steady model (0 otherwise) are bound like the rear spins.
+    const double kappa = std::max(std::abs(k.kappa11), std::abs(k.kappa12));
+    if (kappa > range.max_abs_xi) return stop(StopReason::xi_bound, "|kappa1j|", kappa, range.max_abs_xi, "");
     if (u > range.max_speed) return stop(StopReason::speed_bound, "u", u, range.max_speed, "m/s");
     return std::nullopt;
   }

@@ -93,6 +93,8 @@ std::optional<std::string> outside_model_range(const ModelRange& range, const St
   if (std::abs(s.delta) > range.max_abs_delta) return say("|delta|", std::abs(s.delta), range.max_abs_delta);
   const double xi = std::max(std::abs(s.xi21), std::abs(s.xi22));
   if (xi > range.max_abs_xi) return say("|xi|", xi, range.max_abs_xi);
+  const double kappa = std::max(std::abs(s.kappa11), std::abs(s.kappa12));  // the quasi-steady model's front slips
+  if (kappa > range.max_abs_xi) return say("|kappa1j|", kappa, range.max_abs_xi);
   return std::nullopt;
 }
 
