@@ -104,6 +104,26 @@ void BM_Ymd(benchmark::State& state) {
 }
 BENCHMARK(BM_Ymd)->Arg(21)->Arg(201)->Unit(benchmark::kMillisecond);
 
+/// The g-g envelope of the bundled car (its [brakes]) at 20 m/s: arg
+/// directions, each ray a curve of the quasi-steady model to its fold
+/// (points_per_s counts the rays' points, beside BM_Sweep30's).
+void BM_GgEnvelope(benchmark::State& state) {
+  ModelOptions o;
+  o.longitudinal = true;
+  const Model model(reference_vehicle(), o);
+  GgOptions g;
+  g.directions = static_cast<int>(state.range(0));
+  long rays = 0;
+  for (auto _ : state) {
+    const GgEnvelope e = gg_envelope(model, 20.0, g);
+    for (const GgPoint& p : e.points) rays += p.limit();
+  }
+  state.counters["limits/run"] = static_cast<double>(rays) / state.iterations();
+  state.counters["rays_per_s"] = benchmark::Counter(static_cast<double>(state.range(0)),
+                                                    benchmark::Counter::kIsIterationInvariantRate);
+}
+BENCHMARK(BM_GgEnvelope)->Arg(72)->Unit(benchmark::kMillisecond);
+
 /// The 20 m/s curve of other differentials and tyres, beside the locked one
 /// (arg 0, as BM_Curve/0): 1 open; 2 limited-slip with the bundled car's
 /// [limited_slip] (its clutch slips, sticks and slips again: two branches and
