@@ -99,6 +99,8 @@ bool ColumnArrays::add_row(const ColumnTable& table, const void* row, const RowC
     } else {
       const double x = present ? c.field->number(c.field->column, part) : 0.0;
       if (c.info.type == ColumnType::optional_number && !std::isfinite(x)) present = false;
+      // A flag without a value (NaN: `stable` of a quasi-steady state, not judged) is empty in the CSV.
+      if (c.info.type == ColumnType::flag && std::isnan(x)) present = false;
       c.numbers.push_back(present ? x : 0.0);
     }
     c.present.push_back(present);

@@ -7,7 +7,8 @@
 // not, is left out here too and counted).
 //
 // Where the CSV writes an empty field (an optional number that is not
-// finite, a part the row does not have: a map node without a steady state)
+// finite, a flag without a value: `stable` of a quasi-steady state, a part
+// the row does not have: a map node without a steady state)
 // the column is a numpy.ma.MaskedArray, masked there, with 0 under the mask:
 // no array ever holds a NaN.
 #pragma once
