@@ -9,6 +9,7 @@ pybind11_add_module(_cornering NO_EXTRAS
   src/module.cpp
   src/vehicle.cpp
   src/calls.cpp
+  src/diagrams.cpp
   src/column_arrays.cpp)
 target_link_libraries(_cornering PRIVATE cornering::cornering cornering::io)
 target_compile_options(_cornering PRIVATE -Wall -Wextra)

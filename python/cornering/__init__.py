@@ -27,7 +27,7 @@ from . import _cornering
 
 __all__ = [
     "Error", "OptionsError", "VehicleError", "NoSteadyState", "Vehicle", "Result",
-    "solve", "sweep", "metrics", "map", "simulate", "tyre",
+    "solve", "sweep", "metrics", "map", "simulate", "tyre", "ymd", "gg",
 ]
 
 
@@ -133,6 +133,51 @@ def _values(name, values):
     return [float(x) for x in array]
 
 
+def _number(name, value):
+    """A keyword's number, or None."""
+    if value is None:
+        return None
+    try:
+        return float(value)
+    except (TypeError, ValueError):
+        raise OptionsError(f"{name}: expected a number, got {value!r}") from None
+
+
+def _grid(name, values):
+    """A grid keyword as the CLI's grid option takes it: a str of comma-separated items, each a
+    number or "A:B:N" (N values from A to B, both included), or a number, a sequence or an array
+    (whose items may be such strs too). Numbers pass as their shortest round-trip text, which the
+    library reads back to the same double."""
+    if values is None:
+        raise OptionsError(f"{name}: expected a number, a list of numbers or 'A:B:N'")
+    if isinstance(values, str):
+        return [values]
+    if np.ndim(values) > 1:
+        raise OptionsError(f"{name}: expected a number, a list of numbers or 'A:B:N'")
+    items = []
+    for x in np.atleast_1d(np.asarray(values, dtype=object)):
+        if isinstance(x, str):
+            items.append(x)
+        else:
+            try:
+                items.append(repr(float(x)))
+            except (TypeError, ValueError):
+                raise OptionsError(f"{name}: expected a number, a list of numbers or 'A:B:N', "
+                                   f"got {values!r}") from None
+    return items
+
+
+def _whole(name, value):
+    """A keyword's whole number."""
+    try:
+        whole = not isinstance(value, bool) and float(value).is_integer()
+    except (TypeError, ValueError):
+        whole = False
+    if not whole:
+        raise OptionsError(f"{name}: expected a whole number, got {value!r}")
+    return int(value)
+
+
 def _manoeuvre(speed, steer_deg, radius):
     given = [(k, v) for k, v in (("speed", speed), ("steer_deg", steer_deg), ("radius", radius)) if v is not None]
     if len(given) != 1:
@@ -151,9 +196,9 @@ def _vehicle(vehicle):
     return vehicle
 
 
-def _model(tyre, differential, no_mz2_load_coupling, stability, kinematics, max_slip, max_angle_deg):
+def _model(tyre, differential, no_mz2_load_coupling, stability, kinematics, max_slip, max_angle_deg, pitch_transfer):
     return _cornering.ModelChoices(tyre, differential or "", bool(no_mz2_load_coupling), stability,
-                                   kinematics or "", max_slip, max_angle_deg)
+                                   kinematics or "", max_slip, max_angle_deg, pitch_transfer)
 
 
 def _vary(vary):
@@ -162,9 +207,9 @@ def _vary(vary):
     return list(vary)
 
 
-def solve(vehicle=None, *, speed=None, steer_deg=None, radius=None, ay, vary=(), jobs=0,
+def solve(vehicle=None, *, speed=None, steer_deg=None, radius=None, ax=None, ay, vary=(), jobs=0,
           tyre="magic-formula", differential=None, no_mz2_load_coupling=False, stability="motion",
-          kinematics=None, max_slip=None, max_angle_deg=None):
+          kinematics=None, max_slip=None, max_angle_deg=None, pitch_transfer="paper"):
     """Steady states of a manoeuvre at lateral accelerations ``ay`` [m/s^2]: ``cornering solve``.
 
     One manoeuvre kind: ``speed`` [m/s], ``steer_deg`` [deg] or ``radius`` [m] (a number or a list).
@@ -175,8 +220,8 @@ def solve(vehicle=None, *, speed=None, steer_deg=None, radius=None, ay, vary=(),
     """
     kind, held = _manoeuvre(speed, steer_deg, radius)
     out = _cornering.solve(_vehicle(vehicle), _model(tyre, differential, no_mz2_load_coupling, stability,
-                                                     kinematics, max_slip, max_angle_deg),
-                           kind, held, _values("ay", ay), _vary(vary), int(jobs))
+                                                     kinematics, max_slip, max_angle_deg, pitch_transfer),
+                           kind, held, _number("ax", ax), _values("ay", ay), _vary(vary), int(jobs))
     result = _result("solve", out)
     result.failures = Result("solve failures", out["failures"])
     if result.failures.rows:
@@ -187,9 +232,9 @@ def solve(vehicle=None, *, speed=None, steer_deg=None, radius=None, ay, vary=(),
     return result
 
 
-def sweep(vehicle=None, *, speed=None, steer_deg=None, radius=None, ay_max=None, vary=(), jobs=0,
+def sweep(vehicle=None, *, speed=None, steer_deg=None, radius=None, ax=None, ay_max=None, vary=(), jobs=0,
           tyre="magic-formula", differential=None, no_mz2_load_coupling=False, stability="motion",
-          kinematics=None, max_slip=None, max_angle_deg=None):
+          kinematics=None, max_slip=None, max_angle_deg=None, pitch_transfer="paper"):
     """Whole handling curves through their folds: ``cornering sweep``.
 
     One curve per value of ``speed`` [m/s], ``steer_deg`` [deg] or ``radius`` [m] (and per variant of
@@ -201,16 +246,17 @@ def sweep(vehicle=None, *, speed=None, steer_deg=None, radius=None, ay_max=None,
     """
     kind, held = _manoeuvre(speed, steer_deg, radius)
     out = _cornering.sweep(_vehicle(vehicle), _model(tyre, differential, no_mz2_load_coupling, stability,
-                                                     kinematics, max_slip, max_angle_deg),
-                           kind, held, None if ay_max is None else float(ay_max), _vary(vary), int(jobs))
+                                                     kinematics, max_slip, max_angle_deg, pitch_transfer),
+                           kind, held, _number("ax", ax), _number("ay_max", ay_max), _vary(vary), int(jobs))
     result = _result("sweep", out)
     result.curves = Result("sweep curves", out["curves"])
     return result
 
 
-def metrics(vehicle=None, *, speed=None, steer_deg=None, radius=None, ay_max=None, at_ay=(), vary=(), jobs=0,
+def metrics(vehicle=None, *, speed=None, steer_deg=None, radius=None, ax=None, ay_max=None, at_ay=(), vary=(),
+            jobs=0,
             tyre="magic-formula", differential=None, no_mz2_load_coupling=False, stability="motion",
-            kinematics=None, max_slip=None, max_angle_deg=None):
+            kinematics=None, max_slip=None, max_angle_deg=None, pitch_transfer="paper"):
     """Handling metrics, one row per curve: ``cornering metrics``.
 
     The curves as in :func:`sweep`; ``at_ay`` [m/s^2]: the per-ay metrics, columns ``*_at_A`` with A
@@ -218,8 +264,8 @@ def metrics(vehicle=None, *, speed=None, steer_deg=None, radius=None, ay_max=Non
     """
     kind, held = _manoeuvre(speed, steer_deg, radius)
     out = _cornering.metrics(_vehicle(vehicle), _model(tyre, differential, no_mz2_load_coupling, stability,
-                                                       kinematics, max_slip, max_angle_deg),
-                             kind, held, None if ay_max is None else float(ay_max), _values("at_ay", at_ay),
+                                                       kinematics, max_slip, max_angle_deg, pitch_transfer),
+                             kind, held, _number("ax", ax), _number("ay_max", ay_max), _values("at_ay", at_ay),
                              _vary(vary), int(jobs))
     return _result("metrics", out)
 
@@ -234,7 +280,7 @@ _MAP_PLANES = {
 
 def map(vehicle=None, *, steer_deg=None, speed=None, radius=None, ay=None, no_curves=False, jobs=0,
         tyre="magic-formula", differential=None, no_mz2_load_coupling=False, stability="motion",
-        kinematics=None, max_slip=None, max_angle_deg=None):
+        kinematics=None, max_slip=None, max_angle_deg=None, pitch_transfer="paper"):
     """Every steady state over two inputs: ``cornering map``.
 
     Two of ``steer_deg`` [deg], ``speed`` [m/s], ``radius`` [m], ``ay`` [m/s^2], each a list of grid
@@ -254,7 +300,7 @@ def map(vehicle=None, *, steer_deg=None, speed=None, radius=None, ay=None, no_cu
                            "or ay and radius (the handling surface)")
     values = {"steer_deg": steer_deg, "radius": radius, "ay": ay, "speed": speed}
     out = _cornering.map(_vehicle(vehicle), _model(tyre, differential, no_mz2_load_coupling, stability,
-                                                   kinematics, max_slip, max_angle_deg),
+                                                   kinematics, max_slip, max_angle_deg, pitch_transfer),
                          _MAP_PLANES[given], _values(given[0], values[given[0]]),
                          _values(given[1], values[given[1]]), bool(no_curves), int(jobs))
     result = _result("map", out)
@@ -267,7 +313,7 @@ def map(vehicle=None, *, steer_deg=None, speed=None, radius=None, ay=None, no_cu
 def simulate(vehicle=None, *, speed=None, steer_deg=None, radius=None, ramp_ay=None, step_steer_deg=None,
              step_time=None, step_from_ay=None, ay_start=None, ay_end=None, max_time=None, output_interval=None,
              tyre="magic-formula", differential=None, no_mz2_load_coupling=False, stability="motion",
-             kinematics=None, max_slip=None, max_angle_deg=None):
+             kinematics=None, max_slip=None, max_angle_deg=None, pitch_transfer="paper"):
     """A transient test of the equations of motion (CVODE): ``cornering simulate``.
 
     One of ``speed`` [m/s], ``steer_deg`` [deg], ``radius`` [m] (a number), and one test: a slow ramp,
@@ -284,7 +330,7 @@ def simulate(vehicle=None, *, speed=None, steer_deg=None, radius=None, ramp_ay=N
         raise OptionsError(f"{kind}: simulate takes one value")
     number = lambda x: None if x is None else float(x)  # noqa: E731
     out = _cornering.simulate(_vehicle(vehicle), _model(tyre, differential, no_mz2_load_coupling, stability,
-                                                        kinematics, max_slip, max_angle_deg),
+                                                        kinematics, max_slip, max_angle_deg, pitch_transfer),
                               kind, held[0], number(ramp_ay), number(step_steer_deg), number(step_time),
                               number(step_from_ay), number(ay_start), number(ay_end), number(max_time),
                               number(output_interval))
@@ -313,4 +359,54 @@ def tyre(tir=None, *, vehicle=None, axle=None, fz=None, kappa=None, alpha_deg=No
                           _values("vx", vx), combined_slip or "")
     result = _result("tyre", out)
     result.warning = out["warning"]
+    return result
+
+
+def ymd(vehicle=None, *, speed, beta_deg, steer_deg, trim=True, jobs=0,
+        tyre="magic-formula", differential=None, no_mz2_load_coupling=False, stability="motion",
+        kinematics=None, max_slip=None, max_angle_deg=None, pitch_transfer="paper"):
+    """The yaw moment diagram (Milliken moment method) at one speed: ``cornering ymd``.
+
+    ``speed`` [m/s], a number. ``beta_deg`` [deg], the sideslip angles (the nodes along each line),
+    and ``steer_deg`` [deg], the road steer angles (one constant-steer line each): each a list of
+    numbers or a str as the CLI's option takes it, "A:B:N" (N values from A to B) or "1,2,3".
+    ``trim=False`` is ``--no-trim`` (the nodes only); ``jobs``: threads for the lines (0: all cores).
+    The diagram is drawn at ax = 0 with the paper's pitch balance (``pitch_transfer="full"`` raises
+    OptionsError). Returns the CSV's rows, per constant-steer line its nodes then its trim points:
+    kind (node, trim), i, j, beta, delta [rad], u [m/s], ay [m/s^2], N [N m], Cn [-], the state,
+    dN_dbeta, dN_ddelta [N m/rad], status, message (a node without a balance has its state masked).
+    ``result.metrics``: one row, the ``--metrics`` CSV (trim_ay_max [m/s^2], limit_Cn, the moment
+    derivatives [N m/rad], solved, empty, ...).
+    """
+    out = _cornering.ymd(_vehicle(vehicle), _model(tyre, differential, no_mz2_load_coupling, stability,
+                                                   kinematics, max_slip, max_angle_deg, pitch_transfer),
+                         _number("speed", speed) if speed is not None else _number("speed", "no speed"),
+                         _grid("beta_deg", beta_deg), _grid("steer_deg", steer_deg), bool(trim), int(jobs))
+    result = _result("ymd", out)
+    result.metrics = Result("ymd metrics", out["metrics"]) if out["metrics"] is not None else None
+    return result
+
+
+def gg(vehicle=None, *, speed, directions=72, jobs=0,
+       tyre="magic-formula", differential=None, no_mz2_load_coupling=False, stability="motion",
+       kinematics=None, max_slip=None, max_angle_deg=None, pitch_transfer="paper"):
+    """The g-g envelope under traction and braking (the g-g-V diagram): ``cornering gg``.
+
+    ``speed`` [m/s]: one envelope per speed, a number, a list or a str "A:B:N" / "10,20" as the CLI's
+    option takes it. ``directions``: rays per envelope, equally spaced from theta = 0 (traction; pi
+    is braking). ``jobs``: threads for the speeds (0: all cores). The quasi-steady model (the CLI
+    sets it for gg); ``pitch_transfer``: "paper" (m ax h / l) or "full". The vehicle needs [brakes]
+    (front_share): OptionsError with the library's message otherwise. Returns the CSV's rows, one per
+    direction: speed [m/s], theta [rad], ay, ax, r [m/s^2] (masked where the ray found no limit), end
+    (fold, physical-limit, outside-range, not-converged), the quasi-steady state there, message.
+    ``result.metrics``: one row per speed (speed, area [m^2/s^4], ax_traction, ax_braking, ay_max,
+    ax_at_ay_max [m/s^2]); ``result.complete``: False when a ray was cut short by the numerics (what
+    the CLI exits 4 for), not an exception.
+    """
+    out = _cornering.gg(_vehicle(vehicle), _model(tyre, differential, no_mz2_load_coupling, stability,
+                                                  kinematics, max_slip, max_angle_deg, pitch_transfer),
+                        _grid("speed", speed), _whole("directions", directions), int(jobs))
+    result = _result("gg", out)
+    result.metrics = Result("gg metrics", out["metrics"])
+    result.complete = out["complete"]
     return result

@@ -29,13 +29,17 @@ struct ModelChoices {
   std::string kinematics;  ///< empty: linear, exact with .tir tyres
   std::optional<double> max_slip;
   std::optional<double> max_angle_deg;
+  std::string pitch_transfer = "paper";  ///< or full
 };
 
 /// The ModelOptions the choices name (throws OptionsError naming the
-/// keyword and what it takes).
-ModelOptions model_options(const ModelChoices& choices);
+/// keyword and what it takes). `longitudinal`: the quasi-steady model, which
+/// the command line sets itself (not an option): solve, sweep and metrics
+/// when ax != 0, gg always.
+ModelOptions model_options(const ModelChoices& choices, bool longitudinal = false);
 
 void bind_vehicle(pybind11::module_& m);
 void bind_calls(pybind11::module_& m);
+void bind_diagrams(pybind11::module_& m);  ///< ymd, gg
 
 }  // namespace cornering::python

@@ -65,16 +65,31 @@ Study make_study(const std::vector<std::string>& vary) {
   return s;
 }
 
+/// True where the command line sets ModelArgs::longitudinal: ax != 0 (needs_longitudinal).
+bool needs_longitudinal(std::optional<double> ax) { return ax && *ax != 0.0; }
+
 /// The manoeuvres of --speed, --steer-deg or --radius: `kind` is which, the
 /// values as the option takes them (steer in degrees, converted as the
 /// command line converts them).
-std::vector<Manoeuvre> manoeuvres(const std::string& kind, const std::vector<double>& values, const ModelRange& range) {
+/// `ax`: the constant-speed manoeuvre's longitudinal acceleration (--ax),
+/// checked as the command line checks it.
+std::vector<Manoeuvre> manoeuvres(const std::string& kind, const std::vector<double>& values, const ModelRange& range,
+                                  std::optional<double> ax = std::nullopt) {
   if (values.empty()) throw OptionsError(kind + ": expected at least one value");
+  if (ax) {
+    if (kind != "speed") {
+      throw OptionsError("ax needs the constant-speed manoeuvre (speed): at constant steer or radius the speed "
+                         "would change");
+    }
+    if (!std::isfinite(*ax) || std::abs(*ax) > 100.0) {
+      throw OptionsError("ax=" + format_double(*ax) + ": expected an acceleration in [-100, 100] m/s^2");
+    }
+  }
   std::vector<Manoeuvre> out;
   for (double x : values) {
     Manoeuvre m;
     if (kind == "speed") {
-      m = Manoeuvre::constant_speed(x);
+      m = Manoeuvre::constant_speed(x, ax.value_or(0.0));
     } else if (kind == "steer_deg") {
       m = Manoeuvre::constant_steer(radians_from_degrees(x));
     } else if (kind == "radius") {
@@ -110,10 +125,10 @@ void fill_solve(const SolveWork& work, const std::vector<Manoeuvre>& mans, const
                 const std::vector<std::string>& keys, ColumnArrays& rows, ColumnArrays& failures);
 
 py::dict solve(const PyVehicle& v, const ModelChoices& choices, const std::string& kind,
-               const std::vector<double>& held, const std::vector<double>& ay, const std::vector<std::string>& vary,
-               int jobs) {
-  const ModelOptions options = model_options(choices);
-  const std::vector<Manoeuvre> mans = manoeuvres(kind, held, options.range);
+               const std::vector<double>& held, std::optional<double> ax, const std::vector<double>& ay,
+               const std::vector<std::string>& vary, int jobs) {
+  const ModelOptions options = model_options(choices, needs_longitudinal(ax));
+  const std::vector<Manoeuvre> mans = manoeuvres(kind, held, options.range, ax);
   if (ay.empty()) throw OptionsError("ay: expected at least one lateral acceleration");
   for (const Manoeuvre& man : mans) {  // impossible requests, found before any work as the CLI finds them
     for (double a : ay) {
@@ -236,10 +251,10 @@ void trace_curves(const PyVehicle& v, const ModelOptions& options, const Study& 
 }
 
 py::dict sweep(const PyVehicle& v, const ModelChoices& choices, const std::string& kind,
-               const std::vector<double>& held, std::optional<double> ay_max, const std::vector<std::string>& vary,
-               int jobs) {
-  const ModelOptions options = model_options(choices);
-  const std::vector<Manoeuvre> mans = manoeuvres(kind, held, options.range);
+               const std::vector<double>& held, std::optional<double> ax, std::optional<double> ay_max,
+               const std::vector<std::string>& vary, int jobs) {
+  const ModelOptions options = model_options(choices, needs_longitudinal(ax));
+  const std::vector<Manoeuvre> mans = manoeuvres(kind, held, options.range, ax);
   if (ay_max && !std::isfinite(*ay_max)) throw OptionsError("ay_max must be a finite number");
   const Study study = make_study(vary);
   // The arrays are filled without the GIL too: only making them Python objects needs it.
@@ -262,10 +277,10 @@ py::dict sweep(const PyVehicle& v, const ModelChoices& choices, const std::strin
 }
 
 py::dict metrics(const PyVehicle& v, const ModelChoices& choices, const std::string& kind,
-                 const std::vector<double>& held, std::optional<double> ay_max, const std::vector<double>& at_ay,
-                 const std::vector<std::string>& vary, int jobs) {
-  const ModelOptions options = model_options(choices);
-  const std::vector<Manoeuvre> mans = manoeuvres(kind, held, options.range);
+                 const std::vector<double>& held, std::optional<double> ax, std::optional<double> ay_max,
+                 const std::vector<double>& at_ay, const std::vector<std::string>& vary, int jobs) {
+  const ModelOptions options = model_options(choices, needs_longitudinal(ax));
+  const std::vector<Manoeuvre> mans = manoeuvres(kind, held, options.range, ax);
   if (ay_max && !std::isfinite(*ay_max)) throw OptionsError("ay_max must be a finite number");
   // The column suffixes: each ay in its shortest exact form, which is how
   // `--at-ay 4,2.5` names them when typed that way.
@@ -509,7 +524,7 @@ py::dict tyre(const std::optional<std::string>& tir, const PyVehicle* v, const s
 
 }  // namespace
 
-ModelOptions model_options(const ModelChoices& c) {
+ModelOptions model_options(const ModelChoices& c, bool longitudinal) {
   ModelOptions o;
   o.tyre = choice<TyreModel>("tyre", c.tyre);
   if (!c.differential.empty()) {
@@ -520,6 +535,12 @@ ModelOptions model_options(const ModelChoices& c) {
     o.differential = d;
   }
   o.mz2_load_coupling = !c.no_mz2_load_coupling;
+  if (c.pitch_transfer == "full") {
+    o.pitch_transfer = PitchTransfer::full;
+  } else if (c.pitch_transfer != "paper") {
+    throw OptionsError("pitch_transfer=" + c.pitch_transfer + ": expected one of paper, full");
+  }
+  o.longitudinal = longitudinal;
   o.stability = choice<StabilityCriterion>("stability", c.stability);
   if (!c.kinematics.empty()) o.kinematics = choice<SlipKinematics>("kinematics", c.kinematics);
   if (c.max_slip) o.range.max_abs_xi = *c.max_slip;
@@ -531,20 +552,22 @@ ModelOptions model_options(const ModelChoices& c) {
 void bind_calls(py::module_& m) {
   py::class_<ModelChoices>(m, "ModelChoices", "The model options of every command (internal: built by cornering's functions).")
       .def(py::init([](std::string tyre, std::string differential, bool no_mz2_load_coupling, std::string stability,
-                       std::string kinematics, std::optional<double> max_slip, std::optional<double> max_angle_deg) {
-             ModelChoices c{std::move(tyre), std::move(differential), no_mz2_load_coupling, std::move(stability),
-                            std::move(kinematics), max_slip, max_angle_deg};
+                       std::string kinematics, std::optional<double> max_slip, std::optional<double> max_angle_deg,
+                       std::string pitch_transfer) {
+             ModelChoices c{std::move(tyre),       std::move(differential), no_mz2_load_coupling,
+                            std::move(stability),  std::move(kinematics),   max_slip,
+                            max_angle_deg,         std::move(pitch_transfer)};
              (void)model_options(c);  // checked here, named by keyword
              return c;
            }),
            py::arg("tyre") = "magic-formula", py::arg("differential") = "", py::arg("no_mz2_load_coupling") = false,
            py::arg("stability") = "motion", py::arg("kinematics") = "", py::arg("max_slip") = py::none(),
-           py::arg("max_angle_deg") = py::none());
-  m.def("solve", &solve, py::arg("vehicle"), py::arg("model"), py::arg("kind"), py::arg("held"), py::arg("ay"),
-        py::arg("vary"), py::arg("jobs"));
-  m.def("sweep", &sweep, py::arg("vehicle"), py::arg("model"), py::arg("kind"), py::arg("held"), py::arg("ay_max"),
-        py::arg("vary"), py::arg("jobs"));
-  m.def("metrics", &metrics, py::arg("vehicle"), py::arg("model"), py::arg("kind"), py::arg("held"),
+           py::arg("max_angle_deg") = py::none(), py::arg("pitch_transfer") = "paper");
+  m.def("solve", &solve, py::arg("vehicle"), py::arg("model"), py::arg("kind"), py::arg("held"), py::arg("ax"),
+        py::arg("ay"), py::arg("vary"), py::arg("jobs"));
+  m.def("sweep", &sweep, py::arg("vehicle"), py::arg("model"), py::arg("kind"), py::arg("held"), py::arg("ax"),
+        py::arg("ay_max"), py::arg("vary"), py::arg("jobs"));
+  m.def("metrics", &metrics, py::arg("vehicle"), py::arg("model"), py::arg("kind"), py::arg("held"), py::arg("ax"),
         py::arg("ay_max"), py::arg("at_ay"), py::arg("vary"), py::arg("jobs"));
   m.def("map", &map, py::arg("vehicle"), py::arg("model"), py::arg("plane"), py::arg("first"), py::arg("second"),
         py::arg("no_curves"), py::arg("jobs"));

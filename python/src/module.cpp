@@ -36,4 +36,5 @@ PYBIND11_MODULE(_cornering, m) {
   m.attr("version") = CORNERING_VERSION_STRING;
   python::bind_vehicle(m);
   python::bind_calls(m);
+  python::bind_diagrams(m);
 }
