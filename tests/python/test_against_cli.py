@@ -122,3 +122,100 @@ def test_tyre_property_file():
 def test_tyre_of_a_vehicle_axle(car):
     r = cornering.tyre(vehicle=car, axle="rear", alpha_deg=[1, 2, 3])
     assert_same_as_csv(r, run_cli("tyre", "--axle", "rear", "--alpha-deg", "1,2,3"))
+
+
+# ---- the later commands: ymd, gg; ax= and pitch_transfer= ----------------------------------
+
+
+def test_ymd_grid_strings_and_metrics(car, tmp_path):
+    metrics = tmp_path / "ymd_metrics.csv"
+    r = cornering.ymd(car, speed=20, beta_deg="-6:6:7", steer_deg=[0.5, 2, 4, 6])
+    assert r.units["Cn"] == "-" and r.units["N"] == "N m" and r.units["beta"] == "rad"
+    assert_same_as_csv(r, run_cli("ymd", "--speed", "20", "--beta-deg", "-6:6:7", "--steer-deg", "0.5,2,4,6",
+                                  "--metrics", str(metrics), "--quiet"))
+    assert_same_as_csv(r.metrics, metrics.read_text())
+    # per constant-steer line its nodes, then its trim points (the CLI's order)
+    lines = [(int(j), str(k)) for j, k in zip(r["j"], r["kind"])]
+    for j in range(4):
+        kinds = [k for jj, k in lines if jj == j]
+        assert kinds[:7] == ["node"] * 7 and set(kinds[7:]) <= {"trim"}
+    assert (r["kind"] == "trim").sum() >= 3
+    assert r.metrics.rows == 1 and r.metrics["solved"][0] + r.metrics["empty"][0] == 28
+
+
+def test_ymd_without_trim_open_differential_jobs(car, tmp_path):
+    metrics = tmp_path / "ymd_metrics.csv"
+    beta = np.linspace(-8, 8, 9)
+    r = cornering.ymd(car, speed=25, beta_deg=beta, steer_deg="1:9:5", trim=False, differential="open", jobs=2)
+    assert set(r["kind"]) == {"node"}
+    assert_same_as_csv(r, run_cli("ymd", "--speed", "25", "--beta-deg", numbers(beta), "--steer-deg", "1:9:5",
+                                  "--no-trim", "--differential", "open", "--jobs", "1", "--metrics", str(metrics),
+                                  "--quiet"))
+    assert_same_as_csv(r.metrics, metrics.read_text())
+    # nodes beyond the fold of their line: the state masked, the status and message said
+    empty = r["status"] != "solved"
+    assert empty.any() and np.ma.getmaskarray(r["ay"])[empty].all() and all(r["message"][empty])
+
+
+def test_ymd_property_file_tyres(sports, sports_file):
+    r = cornering.ymd(sports, speed=30, beta_deg=[-3, -1.5, 0, 1.5], steer_deg="-2:2:3")
+    assert_same_as_csv(r, run_cli("ymd", "--vehicle", sports_file, "--speed", "30", "--beta-deg", "-3,-1.5,0,1.5",
+                                  "--steer-deg", "-2:2:3", "--quiet"))
+
+
+def test_gg_speeds_and_metrics(car, tmp_path):
+    metrics = tmp_path / "gg_metrics.csv"
+    r = cornering.gg(car, speed=[15, 30], directions=12)
+    assert r.units["theta"] == "rad" and r.units["r"] == "m/s^2" and r.complete
+    assert_same_as_csv(r, run_cli("gg", "--speed", "15,30", "--directions", "12", "--metrics", str(metrics),
+                                  "--quiet"))
+    assert_same_as_csv(r.metrics, metrics.read_text())
+    assert r.rows == 24 and list(r.metrics["speed"]) == [15.0, 30.0]
+    assert set(r["end"]) <= {"fold", "physical-limit"}
+    # braking at theta = pi: the brake regime, the brake torque; stable is not judged (ax != 0)
+    braking = r.where(np.isclose(r["theta"], np.pi))
+    assert list(braking["regime"]) == ["brake"] * 2 and (braking["Tb"] > 0).all()
+    assert np.ma.getmaskarray(r["stable"])[r["ax"] != 0].all()
+
+
+def test_gg_speed_grid_string_full_pitch_limited_slip(car, tmp_path):
+    metrics = tmp_path / "gg_metrics.csv"
+    r = cornering.gg(car, speed="10:30:3", directions=8, pitch_transfer="full", differential="limited-slip")
+    assert list(r.metrics["speed"]) == [10.0, 20.0, 30.0]
+    assert_same_as_csv(r, run_cli("gg", "--speed", "10:30:3", "--directions", "8", "--pitch-transfer", "full",
+                                  "--differential", "limited-slip", "--metrics", str(metrics), "--quiet"))
+    assert_same_as_csv(r.metrics, metrics.read_text())
+
+
+@pytest.mark.parametrize("ax", [2.0, -3.5])
+def test_solve_with_ax(car, ax):
+    r = cornering.solve(car, speed=20, ax=ax, ay=[2, 4])
+    assert_same_as_csv(r, run_cli("solve", "--speed", "20", "--ax", repr(ax), "--ay", "2,4"))
+    assert list(r["ax"]) == [ax, ax]
+    assert list(r["regime"]) == ["drive" if ax > 0 else "brake"] * 2
+    # stability is not judged where ax != 0: empty in the CSV, masked here, never NaN or True
+    stable = r["stable"]
+    assert isinstance(stable, np.ma.MaskedArray) and np.ma.getmaskarray(stable).all()
+    assert stable.dtype == bool and not np.ma.getdata(stable).any()
+
+
+def test_solve_ax_zero_is_the_steady_model(car):
+    r = cornering.solve(car, speed=20, ax=0, ay=[3])
+    assert_same_as_csv(r, run_cli("solve", "--speed", "20", "--ax", "0", "--ay", "3"))
+    assert r["stable"].dtype == bool and not isinstance(r["stable"], np.ma.MaskedArray)
+
+
+def test_sweep_with_ax_and_full_pitch(car):
+    r = cornering.sweep(car, speed=[15, 25], ax=1.5, pitch_transfer="full")
+    assert_same_as_csv(r, run_cli("sweep", "--speed", "15,25", "--ax", "1.5", "--pitch-transfer", "full"))
+    assert r.curves.rows == 2 and (r["ax"] == 1.5).all()
+
+
+def test_sweep_full_pitch_without_ax(car):
+    r = cornering.sweep(car, radius=[40], pitch_transfer="full", differential="open")
+    assert_same_as_csv(r, run_cli("sweep", "--radius", "40", "--pitch-transfer", "full", "--differential", "open"))
+
+
+def test_metrics_with_braking_ax(car):
+    r = cornering.metrics(car, speed=[20, 30], ax=-2, at_ay=[4])
+    assert_same_as_csv(r, run_cli("metrics", "--speed", "20,30", "--ax", "-2", "--at-ay", "4"))

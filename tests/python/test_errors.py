@@ -1,8 +1,11 @@
 """The library's errors as Python exceptions with the library's messages; never a crash, never a NaN."""
+import os
+
 import numpy as np
 import pytest
 
 import cornering
+from conftest import DATA
 
 
 def test_exception_hierarchy():
@@ -79,6 +82,29 @@ def test_to_toml_reads_back_to_the_same_car(tmp_path):
     (lambda car: cornering.metrics(car, speed=[20], at_ay=[4, 4.0]), "given twice"),
     (lambda car: cornering.tyre(), "give tir=FILE"),
     (lambda car: cornering.tyre(fz=[-1], vehicle=car, axle="front"), "fz=-1"),
+    (lambda car: cornering.solve(car, steer_deg=2, ax=1, ay=[2]), "ax needs the constant-speed manoeuvre"),
+    (lambda car: cornering.sweep(car, radius=[40], ax=0), "ax needs the constant-speed manoeuvre"),
+    (lambda car: cornering.metrics(car, speed=[20], ax=200), r"ax=200: expected an acceleration in \[-100, 100\]"),
+    (lambda car: cornering.solve(car, speed=20, ax="fast", ay=[2]), "ax: expected a number"),
+    (lambda car: cornering.sweep(car, speed=[20], pitch_transfer="half"), "pitch_transfer=half: expected one of"),
+    (lambda car: cornering.ymd(car, speed=20, beta_deg=[0], steer_deg=[1], pitch_transfer="full"),
+     "the yaw moment diagram is drawn at ax = 0"),
+    (lambda car: cornering.map(car, steer_deg=[1, 2], speed=[10, 20], pitch_transfer="full"),
+     "a map of the quasi-steady model"),
+    (lambda car: cornering.simulate(car, radius=35, ramp_ay=1, pitch_transfer="full"),
+     "simulate runs the equations of motion of the paper's model"),
+    (lambda car: cornering.ymd(car, speed=20, beta_deg="1:2", steer_deg=[1]), r"beta_deg 1:2: expected A:B:N"),
+    (lambda car: cornering.ymd(car, speed=20, beta_deg="1:2:1", steer_deg=[1]), "one value needs A = B"),
+    (lambda car: cornering.ymd(car, speed=20, beta_deg=[0], steer_deg="0:4:2.5"), "N must be a whole number"),
+    (lambda car: cornering.ymd(car, speed=20, beta_deg=[0], steer_deg="x"), "steer_deg x: expected a number"),
+    (lambda car: cornering.ymd(car, speed=20, beta_deg=[0, 0.0], steer_deg=[1]), "given twice"),
+    (lambda car: cornering.ymd(car, speed=20, beta_deg=[], steer_deg=[1]), "no sideslip angles"),
+    (lambda car: cornering.ymd(car, speed=[20], beta_deg=[0], steer_deg=[1]), "speed: expected a number"),
+    (lambda car: cornering.ymd(car, speed=-1, beta_deg=[0], steer_deg=[1]), "speed must be a number > 0"),
+    (lambda car: cornering.gg(car, speed=20, directions=1), r"directions=1: expected a whole number in \[2"),
+    (lambda car: cornering.gg(car, speed=20, directions=2.5), "directions: expected a whole number"),
+    (lambda car: cornering.gg(car, speed=[0]), r"speed=0: expected a speed in \(0, 150\]"),
+    (lambda car: cornering.gg(car, speed=[]), "give speed=U"),
 ])
 def test_bad_options(car, call, match):
     with pytest.raises(cornering.OptionsError, match=match):
@@ -140,3 +166,45 @@ def test_to_pandas():
     else:
         frame = r.to_pandas()
         assert list(frame.columns) == list(r) and len(frame) == 2
+
+
+def without_table(car, tmp_path, table):
+    """`car` from a copy of its vehicle file with the table `table` removed."""
+    text = car.to_toml()
+    start = text.index(f"[{table}]")
+    end = text.find("\n[", start + 1)
+    path = tmp_path / f"no_{table}.toml"
+    path.write_text(text[:start] + (text[end + 1:] if end >= 0 else ""))
+    return cornering.Vehicle.load(str(path))
+
+
+def test_gg_needs_the_brakes(tmp_path):
+    # data/vehicles/compact_rwd.toml without its [brakes]: the library refuses the envelope, saying why
+    car = cornering.Vehicle.load(os.path.join(DATA, "vehicles", "compact_rwd.toml"))
+    plain = without_table(car, tmp_path, "brakes")
+    assert not plain.has_key("brakes.front_share")
+    assert cornering.solve(plain, speed=20, ax=2, ay=[2]).rows == 1  # traction needs no brakes
+    with pytest.raises(cornering.OptionsError,
+                       match=r"the g-g envelope brakes: the vehicle needs \[brakes\] front_share"):
+        cornering.gg(plain, speed=[20], directions=8)
+    # braking in solve: a request without a steady state, with the library's message
+    with pytest.raises(cornering.NoSteadyState, match=r"braking \(ax < 0\) needs the brake balance"):
+        cornering.solve(plain, speed=20, ax=-2, ay=[2])
+    # with the key set again, as --set brakes.front_share=0.65 sets it
+    assert cornering.gg(plain.with_(**{"brakes.front_share": 0.65}), speed=20, directions=4).rows == 4
+
+
+def test_no_nan_in_the_diagrams(car):
+    y = cornering.ymd(car, speed=25, beta_deg="-8:8:9", steer_deg=[1, 9], differential="open")
+    g = cornering.gg(car, speed=[20, 40], directions=6)
+    for result in (y, y.metrics, g, g.metrics):
+        for name, values in result.items():
+            data = np.ma.getdata(values)
+            if data.dtype.kind == "f":
+                assert not np.isnan(data).any(), name
+    # a node without a balance (past the fold of its line): its state masked
+    assert (y["status"] != "solved").any() and isinstance(y["ay"], np.ma.MaskedArray)
+    assert np.ma.getmaskarray(y["ay"])[y["status"] != "solved"].all()
+    # optional numbers are masked arrays whatever the data
+    assert isinstance(g["r"], np.ma.MaskedArray)
+    assert isinstance(y.metrics["trim_ay_max"], np.ma.MaskedArray)

@@ -28,7 +28,7 @@ def test_stub_parses_and_names_every_public_name():
 
 
 def test_docstrings_state_units():
-    for name in ("solve", "sweep", "metrics", "map", "simulate", "tyre"):
+    for name in ("solve", "sweep", "metrics", "map", "simulate", "tyre", "ymd", "gg"):
         doc = getattr(cornering, name).__doc__
         assert "m/s" in doc or "[N]" in doc, name
         assert f"cornering {name}" in doc, name
@@ -50,3 +50,24 @@ def test_result_columns_and_types(car):
     fold = r.where(r["point"] == "fold")
     assert fold.rows == 1 and 8 < fold["ay"][0] < 9.5
     assert "sweep" in repr(r)
+
+
+def test_new_keywords_are_in_the_signatures():
+    for name in ("solve", "sweep", "metrics", "map", "simulate", "ymd", "gg"):
+        parameters = inspect.signature(getattr(cornering, name)).parameters
+        assert parameters["pitch_transfer"].default == "paper", name
+    for name in ("solve", "sweep", "metrics"):
+        assert inspect.signature(getattr(cornering, name)).parameters["ax"].default is None, name
+    assert inspect.signature(cornering.gg).parameters["directions"].default == 72
+    assert inspect.signature(cornering.ymd).parameters["trim"].default is True
+
+
+def test_diagram_results(car):
+    y = cornering.ymd(car, speed=20, beta_deg=[-2, 0, 2], steer_deg="1:3:2")
+    assert y["kind"].dtype.kind == "U" and set(y["kind"]) == {"node", "trim"}
+    # i is empty for a trim point in the CSV: masked there (a float column, as the CSV's type says)
+    assert y.types["i"] == "optional-number" and np.ma.getmaskarray(y["i"])[y["kind"] == "trim"].all()
+    assert y.metrics.rows == 1 and y.metrics["solved"].dtype == np.int64 and "ymd" in repr(y.metrics)
+    g = cornering.gg(car, speed=20, directions=4)
+    assert list(g["theta"]) == [0.0, np.pi / 2, np.pi, 3 * np.pi / 2]
+    assert g.metrics.rows == 1 and g.complete is True

@@ -90,3 +90,29 @@ def test_keyboard_interrupt_stops_a_long_call(car):
     assert took < min(1.5, whole / 2), f"the call stopped after {took:.3f} s; it would take about {whole:.1f} s"
     # and the module works on afterwards
     assert cornering.sweep(car, speed=[20]).rows > 10
+
+
+# ymd and gg: a small call to estimate the length, then one `scale` times as long, interrupted.
+DIAGRAMS = {
+    "ymd": (lambda car, n: cornering.ymd(car, speed=20, beta_deg="-8:8:201", steer_deg=f"0.2:8:{n}", jobs=1), 100, 25),
+    "gg": (lambda car, n: cornering.gg(car, speed=f"10:40:{n}", directions=180, jobs=1), 2, 100),
+}
+
+
+@pytest.mark.parametrize("command", sorted(DIAGRAMS))
+def test_keyboard_interrupt_stops_a_diagram(car, command):
+    call, small, scale = DIAGRAMS[command]
+    start = time.perf_counter()
+    call(car, small)
+    whole = (time.perf_counter() - start) * scale
+    assert whole > 2.0, "the call is too short to tell an interruption from its end"
+    timer = threading.Timer(0.3, _thread.interrupt_main)
+    start = time.perf_counter()
+    timer.start()
+    with pytest.raises(KeyboardInterrupt):
+        call(car, small * scale)
+    took = time.perf_counter() - start
+    timer.join()
+    print(f"\n{command}: interrupted after {took:.3f} s of a call of about {whole:.1f} s")
+    assert took < min(1.5, whole / 2), f"the call stopped after {took:.3f} s; it would take about {whole:.1f} s"
+
