@@ -11,7 +11,7 @@ numpy arrays keyed by the CSV's column names with the CSV's units (SI, radians):
     r.curves["stop"]                       # how each curve ended
 
 Errors are exceptions derived from :class:`Error` with the library's message: :class:`VehicleError`
-(a vehicle or tyre file, or a key of one), :class:`OptionsError` (a keyword's value),
+(a vehicle or tyre file, or a key of one), :class:`OptionsError` (a keyword's value, a model a command refuses),
 :class:`NoSteadyState` (a requested steady state that does not exist). The long calls release the
 GIL (two threads run in parallel) and stop on Ctrl-C with KeyboardInterrupt. docs/python.md has
 the whole of it.
@@ -214,7 +214,9 @@ def solve(vehicle=None, *, speed=None, steer_deg=None, radius=None, ax=None, ay,
 
     One manoeuvre kind: ``speed`` [m/s], ``steer_deg`` [deg] or ``radius`` [m] (a number or a list).
     ``vary``: study keys "KEY=START:STOP:N" (every combination, a column each); ``jobs``: threads
-    for the variants (0: all cores). The model keywords are those of every command (docs/python.md).
+    for the variants (0: all cores). ``ax`` [m/s^2] (``--ax``, with ``speed`` only): the longitudinal
+    acceleration held, quasi-steady states (``stable`` is then masked: not judged). The model keywords
+    are those of every command, ``pitch_transfer`` "paper" or "full" too (docs/python.md).
     Returns the CSV's columns, one row per solved state, in request order. Raises NoSteadyState
     when a request has no steady state (its ``result`` has the rest, ``result.failures`` why).
     """
@@ -238,7 +240,7 @@ def sweep(vehicle=None, *, speed=None, steer_deg=None, radius=None, ax=None, ay_
     """Whole handling curves through their folds: ``cornering sweep``.
 
     One curve per value of ``speed`` [m/s], ``steer_deg`` [deg] or ``radius`` [m] (and per variant of
-    ``vary``); ``ay_max`` [m/s^2] stops each curve there. Returns the CSV's columns, one row per point
+    ``vary``); ``ay_max`` [m/s^2] stops each curve there; ``ax`` [m/s^2] as in :func:`solve`. Returns the CSV's columns, one row per point
     (``curve``, the state, ``understeer_gradient`` [rad s^2/m], ``point``: regular, start, fold, end,
     stability, stick, slip; vehicle, differential, tyre, the varied keys). ``result.curves``: one row
     per curve (curve, manoeuvre, held, labels, varied keys, stop, stop_message, complete). A curve cut
@@ -254,12 +256,11 @@ def sweep(vehicle=None, *, speed=None, steer_deg=None, radius=None, ax=None, ay_
 
 
 def metrics(vehicle=None, *, speed=None, steer_deg=None, radius=None, ax=None, ay_max=None, at_ay=(), vary=(),
-            jobs=0,
-            tyre="magic-formula", differential=None, no_mz2_load_coupling=False, stability="motion",
+            jobs=0, tyre="magic-formula", differential=None, no_mz2_load_coupling=False, stability="motion",
             kinematics=None, max_slip=None, max_angle_deg=None, pitch_transfer="paper"):
     """Handling metrics, one row per curve: ``cornering metrics``.
 
-    The curves as in :func:`sweep`; ``at_ay`` [m/s^2]: the per-ay metrics, columns ``*_at_A`` with A
+    The curves as in :func:`sweep` (``ax`` too); ``at_ay`` [m/s^2]: the per-ay metrics, columns ``*_at_A`` with A
     the value in its shortest form (4.0 -> ``delta_at_4``). Units as in the CSV (docs/commands.md).
     """
     kind, held = _manoeuvre(speed, steer_deg, radius)
