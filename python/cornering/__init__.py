@@ -240,11 +240,11 @@ def sweep(vehicle=None, *, speed=None, steer_deg=None, radius=None, ax=None, ay_
     """Whole handling curves through their folds: ``cornering sweep``.
 
     One curve per value of ``speed`` [m/s], ``steer_deg`` [deg] or ``radius`` [m] (and per variant of
-    ``vary``); ``ay_max`` [m/s^2] stops each curve there; ``ax`` [m/s^2] as in :func:`solve`. Returns the CSV's columns, one row per point
-    (``curve``, the state, ``understeer_gradient`` [rad s^2/m], ``point``: regular, start, fold, end,
-    stability, stick, slip; vehicle, differential, tyre, the varied keys). ``result.curves``: one row
-    per curve (curve, manoeuvre, held, labels, varied keys, stop, stop_message, complete). A curve cut
-    short is not an exception: its ``complete`` is False.
+    ``vary``); ``ay_max`` [m/s^2] stops each curve there; ``ax`` [m/s^2] as in :func:`solve`. Returns
+    the CSV's columns, one row per point (``curve``, the state, ``understeer_gradient`` [rad s^2/m],
+    ``point``: regular, start, fold, end, stability, stick, slip; vehicle, differential, tyre, the
+    varied keys). ``result.curves``: one row per curve (curve, manoeuvre, held, labels, varied keys,
+    stop, stop_message, complete). A curve cut short is not an exception: its ``complete`` is False.
     """
     kind, held = _manoeuvre(speed, steer_deg, radius)
     out = _cornering.sweep(_vehicle(vehicle), _model(tyre, differential, no_mz2_load_coupling, stability,
@@ -379,9 +379,14 @@ def ymd(vehicle=None, *, speed, beta_deg, steer_deg, trim=True, jobs=0,
     ``result.metrics``: one row, the ``--metrics`` CSV (trim_ay_max [m/s^2], limit_Cn, the moment
     derivatives [N m/rad], solved, empty, ...).
     """
+    def _speed(u):
+        if u is None:
+            raise OptionsError("speed: ymd draws the diagram at one speed [m/s]")
+        return _number("speed", u)
+
     out = _cornering.ymd(_vehicle(vehicle), _model(tyre, differential, no_mz2_load_coupling, stability,
                                                    kinematics, max_slip, max_angle_deg, pitch_transfer),
-                         _number("speed", speed) if speed is not None else _number("speed", "no speed"),
+                         _speed(speed),
                          _grid("beta_deg", beta_deg), _grid("steer_deg", steer_deg), bool(trim), int(jobs))
     result = _result("ymd", out)
     result.metrics = Result("ymd metrics", out["metrics"]) if out["metrics"] is not None else None

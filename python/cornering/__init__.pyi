@@ -68,21 +68,23 @@ class Result(Mapping[str, np.ndarray]):
     def where(self, mask: Any) -> Result: ...
     def to_pandas(self) -> Any: ...
 
-def solve(vehicle: Union[Vehicle, str, None] = ..., *, speed: Optional[Numbers] = ..., steer_deg: Optional[Numbers] = ...,
-          radius: Optional[Numbers] = ..., ax: Optional[float] = ..., ay: Numbers, vary: Union[str, Sequence[str]] = ..., jobs: int = ...,
-          tyre: str = ..., differential: Optional[str] = ..., no_mz2_load_coupling: bool = ...,
-          stability: str = ..., kinematics: Optional[str] = ..., max_slip: Optional[float] = ...,
-          max_angle_deg: Optional[float] = ..., pitch_transfer: str = ...) -> Result: ...
-def sweep(vehicle: Union[Vehicle, str, None] = ..., *, speed: Optional[Numbers] = ..., steer_deg: Optional[Numbers] = ...,
-          radius: Optional[Numbers] = ..., ax: Optional[float] = ..., ay_max: Optional[float] = ..., vary: Union[str, Sequence[str]] = ...,
-          jobs: int = ..., tyre: str = ..., differential: Optional[str] = ..., no_mz2_load_coupling: bool = ...,
-          stability: str = ..., kinematics: Optional[str] = ..., max_slip: Optional[float] = ...,
-          max_angle_deg: Optional[float] = ..., pitch_transfer: str = ...) -> Result: ...
+def solve(vehicle: Union[Vehicle, str, None] = ..., *, speed: Optional[Numbers] = ...,
+          steer_deg: Optional[Numbers] = ..., radius: Optional[Numbers] = ..., ax: Optional[float] = ...,
+          ay: Numbers, vary: Union[str, Sequence[str]] = ..., jobs: int = ..., tyre: str = ...,
+          differential: Optional[str] = ..., no_mz2_load_coupling: bool = ..., stability: str = ...,
+          kinematics: Optional[str] = ..., max_slip: Optional[float] = ..., max_angle_deg: Optional[float] = ...,
+          pitch_transfer: str = ...) -> Result: ...
+def sweep(vehicle: Union[Vehicle, str, None] = ..., *, speed: Optional[Numbers] = ...,
+          steer_deg: Optional[Numbers] = ..., radius: Optional[Numbers] = ..., ax: Optional[float] = ...,
+          ay_max: Optional[float] = ..., vary: Union[str, Sequence[str]] = ..., jobs: int = ..., tyre: str = ...,
+          differential: Optional[str] = ..., no_mz2_load_coupling: bool = ..., stability: str = ...,
+          kinematics: Optional[str] = ..., max_slip: Optional[float] = ..., max_angle_deg: Optional[float] = ...,
+          pitch_transfer: str = ...) -> Result: ...
 def metrics(vehicle: Union[Vehicle, str, None] = ..., *, speed: Optional[Numbers] = ...,
             steer_deg: Optional[Numbers] = ..., radius: Optional[Numbers] = ..., ax: Optional[float] = ...,
-            ay_max: Optional[float] = ..., at_ay: Numbers = ..., vary: Union[str, Sequence[str]] = ..., jobs: int = ..., tyre: str = ...,
-            differential: Optional[str] = ..., no_mz2_load_coupling: bool = ..., stability: str = ...,
-            kinematics: Optional[str] = ..., max_slip: Optional[float] = ...,
+            ay_max: Optional[float] = ..., at_ay: Numbers = ..., vary: Union[str, Sequence[str]] = ...,
+            jobs: int = ..., tyre: str = ..., differential: Optional[str] = ..., no_mz2_load_coupling: bool = ...,
+            stability: str = ..., kinematics: Optional[str] = ..., max_slip: Optional[float] = ...,
             max_angle_deg: Optional[float] = ..., pitch_transfer: str = ...) -> Result: ...
 def map(vehicle: Union[Vehicle, str, None] = ..., *, steer_deg: Optional[Numbers] = ..., speed: Optional[Numbers] = ...,
         radius: Optional[Numbers] = ..., ay: Optional[Numbers] = ..., no_curves: bool = ..., jobs: int = ...,

@@ -73,7 +73,9 @@ std::vector<double> grid_values(const std::vector<std::string>& items, const cha
       throw OptionsError(std::string(keyword) + " " + printable_line(item) +
                          ": N must be a whole number from 1 to 100000");
     }
-    if (n == 1 && a != b) throw OptionsError(std::string(keyword) + " " + printable_line(item) + ": one value needs A = B");
+    if (n == 1 && a != b) {
+      throw OptionsError(std::string(keyword) + " " + printable_line(item) + ": one value needs A = B");
+    }
     const int count = static_cast<int>(n);
     // The command line's arithmetic, term for term: the same doubles.
     for (int k = 0; k < count; ++k) values.push_back((count == 1 ? a : a + (b - a) * k / (count - 1)) * scale);
