@@ -11,6 +11,7 @@
 // ends on its own line; every line of a datablock is two numbers.
 #include <cornering/plot/plot.hpp>
 
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
@@ -78,6 +79,35 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   options.y = std::string(first.substr(0, tab));
   if (tab != std::string_view::npos) options.title = std::string(first.substr(tab + 1));
   if (options.y.empty()) options.y = "delta_minus_l_rho";
+  // A yaw moment diagram or a g-g envelope (`cornering ymd`, `gg`): its reader
+  // may only throw PlotError(bad_input) with a one-line message, and what it
+  // accepts holds numbers only where it says so (the pictures quote every text).
+  auto one_line = [](const cornering::PlotError& e) {
+    const std::string m = e.what();
+    if (e.kind() != cornering::PlotError::Kind::bad_input) crash("a reading error that is not bad_input", m);
+    if (m.empty() || m.find('\n') != std::string::npos) crash("the message is not one line", m);
+  };
+  if (cornering::is_ymd_csv(csv)) {
+    try {
+      const cornering::YmdPanel p = cornering::read_ymd_panel(csv, options.title);
+      for (const cornering::YmdPanelRow& r : p.rows) {
+        if (!std::isfinite(r.beta) || !std::isfinite(r.delta)) crash("a ymd row without its angles", p.title);
+        if (r.solved && (!std::isfinite(r.ay) || !std::isfinite(r.Cn))) crash("a solved ymd row without ay, Cn", p.title);
+      }
+    } catch (const cornering::PlotError& e) {
+      one_line(e);
+    }
+    return 0;
+  }
+  if (cornering::is_gg_csv(csv)) {
+    try {
+      const cornering::GgPanel p = cornering::read_gg_panel(csv, options.title);
+      if (p.curves.empty() || p.curves.size() > cornering::PlotLimits::max_curves) crash("a gg panel's size", p.label);
+    } catch (const cornering::PlotError& e) {
+      one_line(e);
+    }
+    return 0;
+  }
   cornering::CurveTable table;
   try {
     table = cornering::read_curve_table(csv, options.y);
