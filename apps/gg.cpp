@@ -42,21 +42,7 @@ int run_gg(GgArgs& args) {
                                      format_short(options.range.max_speed) + "] m/s");
     }
   }
-  {
-    std::vector<NamedFile> outputs = {{"-o", args.output}};
-    if (!args.plot.empty()) outputs.push_back({"--plot", args.plot});
-    if (!args.metrics.empty()) outputs.push_back({"--metrics", args.metrics});
-    check_distinct_files(model_inputs(args.model), outputs);
-    check_output_path_or_fail(args.output);
-    if (!args.metrics.empty()) check_output_path_or_fail(args.metrics);
-    if (!args.plot.empty()) {
-      try {
-        check_plot_output(args.plot);
-      } catch (const PlotError& e) {
-        throw Failure(e.kind() == PlotError::Kind::bad_input ? kUsageError : kIoError, e.what());
-      }
-    }
-  }
+  check_outputs(args.model, args.output, args.plot, args.metrics);
   const Vehicle vehicle = load_vehicle(args.model);
   if (!vehicle.has_brakes) {
     throw Failure(kUsageError, "gg: the envelope brakes, and the vehicle has no brake balance: add [brakes] "

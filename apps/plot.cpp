@@ -106,6 +106,41 @@ void parse_range(const std::string& option, const std::string& text, std::option
   if (lo && hi && !(*lo < *hi)) throw Failure(kUsageError, expected);
 }
 
+/// The panels of every input, each of the first one's kind (`is`), read by
+/// `read(text, index, label)`; a file of another kind or a bad one is a usage
+/// error naming it.
+template <class Panel, class Read>
+std::vector<Panel> read_panels(const PlotArgs& args, const std::string& first, bool (*is)(std::string_view),
+                               const char* kind, Read&& read) {
+  std::vector<Panel> panels;
+  for (std::size_t i = 0; i < args.inputs.size(); ++i) {
+    const std::string& in = args.inputs[i];
+    try {
+      const std::string text = i == 0 ? first : read_plot_input(in);
+      if (!is(text)) throw PlotError(PlotError::Kind::bad_input, std::string("is not ") + kind + " like the first file");
+      const std::string label = args.labels.empty() ? in.substr(in.find_last_of('/') + 1) : args.labels[i];
+      panels.push_back(read(text, i, label));
+    } catch (const PlotError& e) {
+      throw Failure(kUsageError, printable_line(in) + ": " + e.what());
+    }
+  }
+  return panels;
+}
+
+/// Runs `draw` (a picture of panels), mapping PlotError to exit codes.
+template <class Draw>
+void draw_or_fail(Draw&& draw, PlotOptions& o) {
+  try {
+    o.cancel = &interrupt_flag();
+    draw();
+  } catch (const PlotError& e) {
+    throw Failure(e.kind() == PlotError::Kind::bad_input     ? kUsageError
+                  : e.kind() == PlotError::Kind::interrupted ? kInterrupted
+                                                             : kIoError,
+                  e.what());
+  }
+}
+
 }  // namespace
 
 Command add_plot(CLI::App& app) {
@@ -158,53 +193,24 @@ Command add_plot(CLI::App& app) {
     if (!args->yrange.empty()) parse_range("--yrange", args->yrange, o.y_min, o.y_max);
     // Yaw moment diagrams (`cornering ymd`): side by side, one panel per file.
     const std::string first = read_plot_input(args->inputs[0]);
+    // Yaw moment diagrams (`cornering ymd`, side by side) and g-g envelopes
+    // (`cornering gg`, overlaid): every file of the first one's kind.
     if (is_ymd_csv(first)) {
-      std::vector<YmdPanel> panels;
-      for (std::size_t i = 0; i < args->inputs.size(); ++i) {
-        const std::string& in = args->inputs[i];
-        try {
-          const std::string text = i == 0 ? first : read_plot_input(in);
-          if (!is_ymd_csv(text)) throw PlotError(PlotError::Kind::bad_input, "is not a yaw moment diagram like the first file");
-          panels.push_back(read_ymd_panel(text, args->labels.empty() ? "" : args->labels[i]));
-        } catch (const PlotError& e) {
-          throw Failure(kUsageError, printable_line(in) + ": " + e.what());
-        }
-      }
+      const std::vector<YmdPanel> panels = read_panels<YmdPanel>(
+          *args, first, is_ymd_csv, "a yaw moment diagram",
+          [&](const std::string& text, std::size_t i, const std::string&) {
+            return read_ymd_panel(text, args->labels.empty() ? "" : args->labels[i]);
+          });
       if (args->inputs.size() > 1 && o.title.empty()) o.title = "Yaw moment diagrams";
-      try {
-        o.cancel = &interrupt_flag();
-        plot_ymd_panels(panels, args->output, o);
-      } catch (const PlotError& e) {
-        throw Failure(e.kind() == PlotError::Kind::bad_input     ? kUsageError
-                      : e.kind() == PlotError::Kind::interrupted ? kInterrupted
-                                                                 : kIoError,
-                      e.what());
-      }
+      draw_or_fail([&] { plot_ymd_panels(panels, args->output, o); }, o);
       return kOk;
     }
-    // g-g envelopes (`cornering gg`): overlaid, one colour per envelope.
     if (is_gg_csv(first)) {
-      std::vector<GgPanel> panels;
-      for (std::size_t i = 0; i < args->inputs.size(); ++i) {
-        const std::string& in = args->inputs[i];
-        try {
-          const std::string text = i == 0 ? first : read_plot_input(in);
-          if (!is_gg_csv(text)) throw PlotError(PlotError::Kind::bad_input, "is not a g-g envelope like the first file");
-          const std::string label = args->labels.empty() ? in.substr(in.find_last_of('/') + 1) : args->labels[i];
-          panels.push_back(read_gg_panel(text, args->inputs.size() > 1 || !args->labels.empty() ? label : ""));
-        } catch (const PlotError& e) {
-          throw Failure(kUsageError, printable_line(in) + ": " + e.what());
-        }
-      }
-      try {
-        o.cancel = &interrupt_flag();
-        plot_gg_panels(panels, args->output, o);
-      } catch (const PlotError& e) {
-        throw Failure(e.kind() == PlotError::Kind::bad_input     ? kUsageError
-                      : e.kind() == PlotError::Kind::interrupted ? kInterrupted
-                                                                 : kIoError,
-                      e.what());
-      }
+      const std::vector<GgPanel> panels = read_panels<GgPanel>(
+          *args, first, is_gg_csv, "a g-g envelope", [&](const std::string& text, std::size_t, const std::string& label) {
+            return read_gg_panel(text, args->inputs.size() > 1 || !args->labels.empty() ? label : "");
+          });
+      draw_or_fail([&] { plot_gg_panels(panels, args->output, o); }, o);
       return kOk;
     }
     if (args->inputs.size() == 1 && args->labels.empty()) {

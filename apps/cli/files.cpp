@@ -4,11 +4,14 @@
 
 namespace cornering::cli {
 
-void check_outputs(const ModelArgs& model, const std::string& output, const std::string& plot) {
+void check_outputs(const ModelArgs& model, const std::string& output, const std::string& plot,
+                   const std::string& metrics) {
   std::vector<NamedFile> outputs = {{"-o", output}};
   if (!plot.empty()) outputs.push_back({"--plot", plot});
+  if (!metrics.empty()) outputs.push_back({"--metrics", metrics});
   check_distinct_files(model_inputs(model), outputs);
   check_output_path_or_fail(output);
+  if (!metrics.empty()) check_output_path_or_fail(metrics);
   if (!plot.empty()) {
     try {
       check_plot_output(plot);

@@ -25,10 +25,12 @@ inline std::uint64_t fnv1a(std::string_view bytes, std::uint64_t h = kFnvOffset)
   return h;
 }
 
-/// Before any work: the output `-o` and the picture `--plot` (when given) are
-/// distinct from the inputs and each other, and can be written (kUsageError
-/// for a bad picture name, kIoError for an unwritable place).
-void check_outputs(const ModelArgs& model, const std::string& output, const std::string& plot);
+/// Before any work: the output `-o`, the picture `--plot` and the table
+/// `--metrics` (each when given) are distinct from the inputs and each
+/// other, and can be written (kUsageError for a bad picture name, kIoError for
+/// an unwritable place).
+void check_outputs(const ModelArgs& model, const std::string& output, const std::string& plot,
+                   const std::string& metrics = "");
 
 /// Writes a finished output, mapping I/O failures to kIoError.
 void write(const std::string& path, const std::string& text);

@@ -15,12 +15,7 @@ namespace cornering {
 
 namespace {
 
-std::string number(double x) {
-  std::ostringstream s;
-  s.precision(12);
-  s << x;
-  return s.str();
-}
+using detail::number;
 
 std::string speed_label(double u) { return "u = " + number(std::round(u * 100) / 100) + " m/s"; }
 

@@ -84,12 +84,7 @@ std::vector<double> nice_levels(double lo, double hi, int n) {
   return levels;
 }
 
-std::string number(double x) {
-  std::ostringstream s;
-  s.precision(12);
-  s << x;
-  return s.str();
-}
+using detail::number;
 
 /// The field of one quantity of the nodes (scaled).
 Field field_of(const SteadyStateMap& map, const std::function<double(const MapPoint&)>& value, double x_scale) {

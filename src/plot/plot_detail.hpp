@@ -61,6 +61,9 @@ void name_curves(CurveTable& table);
 /// of `options`' size, the output to gnuplot's standard output.
 std::string gnuplot_terminal(const PlotOptions& options, bool png);
 
+/// A number of ours for a gnuplot script or a label: 12 significant digits.
+std::string number(double x);
+
 /// The extension of `path` in lower case (".svg"), empty if none.
 std::string lower_extension(const std::string& path);
 

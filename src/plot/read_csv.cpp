@@ -374,6 +374,13 @@ std::vector<std::string> csv_header(std::string_view& text, std::size_t& at) {
   return header;
 }
 
+/// The index of column `name` of `header`; bad_input naming it and what the CSV should be otherwise.
+int required_column(const std::vector<std::string>& header, const char* name, const char* what) {
+  const auto it = std::find(header.begin(), header.end(), name);
+  if (it == header.end()) bad_input(std::string("the CSV has no column \"") + name + "\"; " + what);
+  return static_cast<int>(it - header.begin());
+}
+
 }  // namespace
 
 bool is_ymd_csv(std::string_view text) {
@@ -387,13 +394,7 @@ YmdPanel read_ymd_panel(std::string_view text, const std::string& title) {
   std::size_t at = 0;
   const std::vector<std::string> header = csv_header(text, at);
   if (header.empty()) bad_input("the CSV is empty or its header cannot be read");
-  auto column = [&](const char* name) -> int {
-    const auto it = std::find(header.begin(), header.end(), name);
-    if (it == header.end()) {
-      bad_input(std::string("the CSV has no column \"") + name + "\"; a yaw moment diagram is `cornering ymd`'s CSV");
-    }
-    return static_cast<int>(it - header.begin());
-  };
+  auto column = [&](const char* name) { return required_column(header, name, "a yaw moment diagram is `cornering ymd`'s CSV"); };
   const int c_kind = column("kind"), c_beta = column("beta"), c_delta = column("delta"), c_ay = column("ay"),
             c_cn = column("Cn"), c_status = column("status"), c_vehicle = column("vehicle"),
             c_diff = column("differential"), c_tyre = column("tyre"), c_u = column("u");
@@ -437,13 +438,7 @@ GgPanel read_gg_panel(std::string_view text, const std::string& label) {
   std::size_t at = 0;
   const std::vector<std::string> header = csv_header(text, at);
   if (header.empty()) bad_input("the CSV is empty or its header cannot be read");
-  auto column = [&](const char* name) -> int {
-    const auto it = std::find(header.begin(), header.end(), name);
-    if (it == header.end()) {
-      bad_input(std::string("the CSV has no column \"") + name + "\"; a g-g envelope is `cornering gg`'s CSV");
-    }
-    return static_cast<int>(it - header.begin());
-  };
+  auto column = [&](const char* name) { return required_column(header, name, "a g-g envelope is `cornering gg`'s CSV"); };
   const int c_speed = column("speed"), c_ay = column("ay"), c_ax = column("ax"), c_diff = column("differential"),
             c_end = column("end");
   GgPanel panel;

@@ -77,6 +77,13 @@ std::string gnuplot_quote(std::string_view text) {
   return q + "'";
 }
 
+std::string detail::number(double x) {
+  std::ostringstream s;
+  s.precision(12);
+  s << x;
+  return s.str();
+}
+
 std::string detail::gnuplot_terminal(const PlotOptions& options, bool png) {
   std::ostringstream gp;
   gp << "set encoding utf8\n";

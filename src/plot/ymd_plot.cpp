@@ -18,12 +18,7 @@ namespace cornering {
 
 namespace {
 
-std::string number(double x) {
-  std::ostringstream s;
-  s.precision(12);
-  s << x;
-  return s.str();
-}
+using detail::number;
 
 /// An angle for a label: at most 3 decimals, no trailing zeros.
 std::string degrees(double rad) {
