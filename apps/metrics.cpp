@@ -64,6 +64,7 @@ struct MetricsArgs {
   StudyArgs study;
   std::optional<double> ay_max;
   std::vector<std::string> at_ay;
+  std::vector<double> at_ax;
   std::string format = "csv";
   std::string output = "-";
 };
@@ -83,6 +84,11 @@ Command add_metrics(CLI::App& app) {
                   "(columns *_at_A, A as typed)")
       ->delimiter(',')
       ->type_name("A[,A...]");
+  sub->add_option("--at-ax", args->at_ax,
+                  "With --speed: one curve per speed and per longitudinal acceleration A [m/s^2] (the quasi-steady "
+                  "model): its limit is the largest ay at that ax, its --at-ay gradients those under that ax")
+      ->delimiter(',')
+      ->type_name("A[,A...]");
   add_study_options(*sub, args->study);
   sub->add_option("--format", args->format, "Output format")
       ->check(CLI::IsMember({"csv", "json"}))
@@ -95,8 +101,29 @@ Command add_metrics(CLI::App& app) {
     request.json = args->format == "json";
     request.at_ay = parse_at_ay(args->at_ay, request.at_labels);
     args->model.longitudinal = needs_longitudinal(args->manoeuvre);
-    return run_sweep_curves(args->model, manoeuvres(args->manoeuvre, model_options(args->model).range), args->study,
-                            args->ay_max, "", "", &request);
+    std::vector<Manoeuvre> mans = manoeuvres(args->manoeuvre, model_options(args->model).range);
+    if (!args->at_ax.empty()) {  // each speed at each ax, in that order
+      if (args->manoeuvre.ax) throw Failure(kUsageError, "give --ax or --at-ax, not both");
+      if (args->manoeuvre.speed.empty()) {
+        throw Failure(kUsageError, "--at-ax needs the constant-speed manoeuvre (--speed): at constant steer or "
+                                   "radius the speed would change");
+      }
+      if (mans.size() * args->at_ax.size() > kMaxManoeuvres) {
+        throw Failure(kUsageError, "--speed x --at-ax: at most " + std::to_string(kMaxManoeuvres) + " curves");
+      }
+      std::vector<Manoeuvre> each;
+      for (const Manoeuvre& m : mans) {
+        for (double ax : args->at_ax) {
+          if (!std::isfinite(ax) || std::abs(ax) > 100.0) {
+            throw Failure(kUsageError, "--at-ax " + format_double(ax) + ": expected an acceleration in [-100, 100] m/s^2");
+          }
+          each.push_back(Manoeuvre::constant_speed(m.held, ax));
+        }
+      }
+      mans = std::move(each);
+      args->model.longitudinal = true;
+    }
+    return run_sweep_curves(args->model, mans, args->study, args->ay_max, "", "", &request);
   };
 }
 

@@ -292,3 +292,55 @@ TEST_CASE("cornering gg and --ax: CSV rows, metrics, the brake key, pictures", "
   CHECK(bad.exit_code != 0);
   CHECK_THAT(bad.err, Catch::Contains("brakes.front_share"));
 }
+
+TEST_CASE("metrics --at-ax: the largest ay at each ax, power-on gradients, traction and braking limits", "[gg][cli]") {
+  test::TempDir dir;
+  REQUIRE(test::run_cli({"metrics", "--speed", "20,30", "--at-ax", "-3,0,2", "--at-ay", "4", "--quiet", "-o",
+                         dir.file("m.csv")})
+              .exit_code == 0);
+  const test::Csv m = test::parse_csv(test::read_file(dir.file("m.csv")));
+  REQUIRE(m.rows.size() == 6);  // each speed at each ax, in that order
+  const auto col = [&](const char* name) {
+    const auto it = std::find(m.header.begin(), m.header.end(), name);
+    REQUIRE(it != m.header.end());
+    return static_cast<std::size_t>(it - m.header.begin());
+  };
+  const double axes[] = {-3, 0, 2};
+  for (std::size_t r = 0; r < 6; ++r) {
+    INFO("row " << r);
+    const double u = r < 3 ? 20.0 : 30.0, ax = axes[r % 3];
+    CHECK(std::stod(m.rows[r][col("held")]) == u);
+    CHECK(std::stod(m.rows[r][col("ax")]) == ax);
+    CHECK(m.rows[r][col("ay_stability_loss")].empty());  // quasi-steady states: stability not judged
+    // The limit is the largest ay of the curve at (u, ax): the quasi-steady curve's fold.
+    const Model model = quasi(reference_vehicle(), Differential::locked);
+    CurveTracer tracer(model);
+    double fold = NAN;
+    for (const CurvePoint& p : tracer.trace(Manoeuvre::constant_speed(u, ax)).points) {
+      if (p.kind == PointKind::fold) {
+        fold = p.state.ay;
+        break;
+      }
+    }
+    CHECK(std::stod(m.rows[r][col("ay_limit")]) == Approx(fold).epsilon(1e-12));
+    // Traction and braking limits: the g-g rays at theta = 0 and pi of this speed.
+    CHECK(std::stod(m.rows[r][col("ax_traction")]) == Approx(gg_ray(model, u, 0.0).ax).epsilon(1e-12));
+    CHECK(std::stod(m.rows[r][col("ax_braking")]) == Approx(gg_ray(model, u, cornering::kPi).ax).epsilon(1e-12));
+  }
+  // At ax = 0 the limit is the paper's model's; with --ax the same row as --at-ax.
+  const test::CliResult paper = test::run_cli({"metrics", "--speed", "20", "--at-ay", "4", "--quiet"});
+  const test::Csv p = test::parse_csv(paper.out);
+  CHECK(std::stod(p.rows[0][col("ay_limit")]) == Approx(std::stod(m.rows[1][col("ay_limit")])).epsilon(1e-12));
+  CHECK(p.rows[0][col("ax_traction")].empty());  // the paper's model has none
+  const test::CliResult power = test::run_cli({"metrics", "--speed", "20", "--ax", "2", "--at-ay", "4", "--quiet"});
+  const test::Csv w = test::parse_csv(power.out);
+  CHECK(w.rows[0][col("understeer_gradient_at_4")] == m.rows[2][col("understeer_gradient_at_4")]);
+  CHECK(w.rows[0][col("ay_limit")] == m.rows[2][col("ay_limit")]);
+  // Power on, the locked car understeers less at 4 m/s^2 (load to the rear, the locked axle's Mz2).
+  CHECK(std::stod(m.rows[2][col("understeer_gradient_at_4")]) < std::stod(m.rows[1][col("understeer_gradient_at_4")]));
+  const test::CliResult both = test::run_cli({"metrics", "--speed", "20", "--ax", "1", "--at-ax", "2"});
+  CHECK(both.exit_code == 2);
+  const test::CliResult steer = test::run_cli({"metrics", "--steer-deg", "2", "--at-ax", "2"});
+  CHECK(steer.exit_code == 2);
+  CHECK_THAT(steer.err, Catch::Contains("--at-ax needs the constant-speed"));
+}

@@ -1,4 +1,5 @@
 #include "cornering/continuation/metrics.hpp"
+#include "cornering/gg/gg.hpp"
 
 #include "cornering/io/text.hpp"
 
@@ -27,10 +28,23 @@ CurveMetrics curve_metrics(CurveTracer& tracer, const Curve& curve, const std::v
     m.limit_kind = "physical limit";
   }
   for (const CurvePoint& p : curve.points) {
+    if (!p.state.stability_judged) break;  // a quasi-steady state (ax != 0): not an equilibrium
     if (!p.state.stable || p.kind == PointKind::stability) {
       m.ay_stability_loss = p.state.ay;
       break;
     }
+  }
+  // The quasi-steady model at constant speed: the traction and braking limits
+  // in straight running at this speed (the g-g rays theta = 0 and pi).
+  const Model& model = tracer.model();
+  if (model.longitudinal() && curve.manoeuvre.kind == ManoeuvreKind::constant_speed && !curve.manoeuvre.is_ray() &&
+      model.vehicle().has_brakes) {
+    GgOptions o;
+    o.continuation = tracer.options();
+    const GgPoint traction = gg_ray(model, curve.manoeuvre.held, 0.0, o);
+    const GgPoint braking = gg_ray(model, curve.manoeuvre.held, kPi, o);
+    if (traction.limit()) m.ax_traction = traction.ax;
+    if (braking.limit()) m.ax_braking = braking.ax;
   }
   if (!curve.points.empty() && curve.points.front().kind == PointKind::start && curve.points.front().state.ay == 0.0) {
     m.understeer_gradient_0 = curve.points.front().understeer_gradient;

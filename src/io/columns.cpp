@@ -471,6 +471,8 @@ Table<MetricsRow> metrics_table(const std::vector<std::string>& at_labels) {
        "limit before any fold, its last point); empty otherwise",
        ColumnType::optional_number, [](const R& r) { return limit(r, &SteadyState::ay); }, nullptr,
        "largest steady-state a_y"},
+      {"ax", "m/s^2", "the longitudinal acceleration held along the curve, at its limit too (--ax, --at-ax); 0 at steady state",
+       ColumnType::optional_number, [](const R& r) { return r.metrics->manoeuvre.ax; }},
       CORNERING_LIMIT(u, "m/s", "the state at the limit: u"),
       CORNERING_LIMIT(beta, "rad", "the state at the limit: beta"),
       CORNERING_LIMIT(delta, "rad", "the state at the limit: delta"),
@@ -497,6 +499,12 @@ Table<MetricsRow> metrics_table(const std::vector<std::string>& at_labels) {
        [](const R& r) { return or_nan(r.speeds->yaw_rate_gain_peak); }},
       {"speed_critical", "m/s", "the lowest speed at which straight running is unstable", ColumnType::optional_number,
        [](const R& r) { return or_nan(r.speeds->critical); }},
+      {"ax_traction", "m/s^2",
+       "the traction limit at this speed: the largest ax in straight running (the quasi-steady model, --ax or "
+       "--at-ax; empty otherwise)",
+       ColumnType::optional_number, [](const R& r) { return or_nan(r.metrics->ax_traction); }},
+      {"ax_braking", "m/s^2", "the braking limit at this speed: the most negative ax in straight running (likewise)",
+       ColumnType::optional_number, [](const R& r) { return or_nan(r.metrics->ax_braking); }},
   };
 #undef CORNERING_LIMIT
   // Per --at-ay value: the steady state there on the principal branch (empty beyond the limit).

@@ -43,6 +43,10 @@ struct CurveMetrics {
   std::optional<double> ay_stability_loss;
   /// K = d(delta - l rho)/d ay at the curve's start, ay = 0 [rad s^2/m].
   std::optional<double> understeer_gradient_0;
+  /// The quasi-steady model at constant speed (ModelOptions::longitudinal):
+  /// the traction limit, the largest ax in straight running at this speed, and
+  /// the braking limit, the most negative (with the vehicle's [brakes]) [m/s^2].
+  std::optional<double> ax_traction, ax_braking;
   std::vector<MetricsAtAy> at;  ///< one per requested ay, in request order
   StopReason stop = StopReason::start_failed;
   std::string stop_message;
