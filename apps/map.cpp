@@ -26,6 +26,7 @@ struct MapArgs {
   int jobs = 0;
   bool quiet = false;
   std::string shard;
+  std::optional<double> ax;  // --ax [m/s^2]: the quasi-steady model on every speed line
 };
 
 /// The plane and grid the options ask for.
@@ -57,8 +58,17 @@ MapGrid grid_of(const MapArgs& a) {
   return g;
 }
 
-int run_map(const MapArgs& args) {
+int run_map(MapArgs& args) {
   MapGrid grid = grid_of(args);
+  if (args.ax) {
+    if (!std::isfinite(*args.ax) || std::abs(*args.ax) > 100.0) {
+      throw Failure(kUsageError, "--ax " + format_double(*args.ax) + ": expected an acceleration in [-100, 100] m/s^2");
+    }
+    if (grid.plane == MapPlane::ay_radius) {
+      throw Failure(kUsageError, "--ax needs speed lines (--speed): at a held radius the speed would change");
+    }
+    args.model.longitudinal = *args.ax != 0.0;
+  }
   const ModelOptions options = model_options(args.model);
   if (const std::string why = grid.invalid_reason(options.range); !why.empty()) {
     throw Failure(kUsageError, "map: " + why);
@@ -84,6 +94,7 @@ int run_map(const MapArgs& args) {
   mo.continuation.cancel = &interrupt_flag();
   mo.cancel = &interrupt_flag();
   mo.fold_curve = mo.stability_curve = mo.edge_curve = !args.no_curves;
+  mo.ax = args.ax.value_or(0.0);
   const std::size_t lines = shard.end - shard.begin;
   const int jobs = args.jobs;
   std::vector<std::unique_ptr<MapBuilder>> builders(in_flight_limit(jobs) + 1);
@@ -253,6 +264,10 @@ Command add_map(CLI::App& app) {
                   "stability curves (steer or radius by speed), or the handling surface with three manoeuvres (ay planes)")
       ->type_name("FILE");
   sub->add_flag("--no-curves", args->no_curves, "Nodes only: do not trace the limit, stability and edge curves");
+  sub->add_option("--ax", args->ax,
+                  "The longitudinal acceleration A [m/s^2] held on every speed line (quasi-steady states; < 0 needs "
+                  "[brakes]); no stability curve then")
+      ->type_name("A");
   sub->add_option("--jobs", args->jobs, "Threads for the grid lines; 0: all cores")
       ->check(CLI::Range(0, 1024))
       ->default_str("0")

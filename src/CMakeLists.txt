@@ -34,6 +34,10 @@ add_library(cornering
   map/map_limited_slip.cpp
   map/map_locked.cpp
   map/map_open.cpp
+  map/map_quasi_custom.cpp
+  map/map_quasi_limited_slip.cpp
+  map/map_quasi_locked.cpp
+  map/map_quasi_open.cpp
   steady_state/solver.cpp
   study/study.cpp
   tyres/tir_file.cpp

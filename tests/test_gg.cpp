@@ -344,3 +344,54 @@ TEST_CASE("metrics --at-ax: the largest ay at each ax, power-on gradients, tract
   CHECK(steer.exit_code == 2);
   CHECK_THAT(steer.err, Catch::Contains("--at-ax needs the constant-speed"));
 }
+
+TEST_CASE("map --ax: every node is the quasi-steady state at its speed, ax and ay, the limit curve its fold", "[gg][map]") {
+  const Model model = quasi(reference_vehicle(), Differential::locked);
+  MapGrid g;
+  g.plane = MapPlane::ay_speed;
+  g.first = {1.0, 3.0, 5.0, 7.0};
+  g.second = {12.0, 20.0, 28.0};
+  for (double ax : {2.0, -3.0}) {
+    MapOptions o;
+    o.ax = ax;
+    const SteadyStateMap map = make_map(model, g, o);
+    int solved = 0;
+    for (const MapPoint& p : map.nodes) {
+      INFO("ax = " << ax << ", node " << p.i << "," << p.j << ": " << p.message);
+      REQUIRE(p.status == MapStatus::solved);
+      ++solved;
+      CHECK(p.state.ax == ax);
+      SteadyStateSolver solver(model, Manoeuvre::constant_speed(p.state.u, ax));
+      const SolveResult r = solver.solve(p.state.ay);
+      REQUIRE(r.summary.converged());
+      CHECK(std::abs(r.state.delta - p.state.delta) <= 1e-9);
+      CHECK(std::abs(r.state.beta - p.state.beta) <= 1e-9);
+      check_residual(model, p.state);
+    }
+    CHECK(solved == 12);
+    CHECK(map.boundaries.stability.empty());  // not judged: no stability curve
+    // The limit curve at each grid speed: the fold of that speed's curve at this ax.
+    CurveTracer tracer(model);
+    for (double u : g.second) {
+      double fold = NAN;
+      for (const CurvePoint& c : tracer.trace(Manoeuvre::constant_speed(u, ax)).points) {
+        if (c.kind == PointKind::fold) {
+          fold = c.state.ay;
+          break;
+        }
+      }
+      REQUIRE(std::isfinite(fold));
+      bool cut = false;
+      for (const MapPoint& f : map.boundaries.fold) {
+        if (std::abs(f.state.u - u) <= 1e-9 * u) {
+          cut = true;
+          CHECK(f.state.ay == Approx(fold).epsilon(1e-8));
+        }
+      }
+      CHECK(cut);
+    }
+  }
+  MapOptions bad;
+  bad.ax = 1.0;
+  CHECK_THROWS_AS(MapBuilder(Model(reference_vehicle()), bad), OptionsError);  // the paper's model: no ax
+}

@@ -279,7 +279,7 @@ _MAP_PLANES = {
 }
 
 
-def map(vehicle=None, *, steer_deg=None, speed=None, radius=None, ay=None, no_curves=False, jobs=0,
+def map(vehicle=None, *, steer_deg=None, speed=None, radius=None, ay=None, ax=None, no_curves=False, jobs=0,
         tyre="magic-formula", differential=None, no_mz2_load_coupling=False, stability="motion",
         kinematics=None, max_slip=None, max_angle_deg=None, pitch_transfer="paper"):
     """Every steady state over two inputs: ``cornering map``.
@@ -290,7 +290,8 @@ def map(vehicle=None, *, steer_deg=None, speed=None, radius=None, ay=None, no_cu
     state's columns are masked where there is none), then the points of the limit (fold), stability
     and edge curves unless ``no_curves``. ``result.plane``, ``result.notes`` (one line per curve),
     ``result.complete`` (False when a curve was cut short by the numerics). ``jobs``: threads for the
-    grid lines.
+    grid lines. ``ax`` [m/s^2] (``--ax``, speed lines only): the longitudinal acceleration held on every
+    line (the quasi-steady model; no stability curve then).
     """
     given = tuple(k for k, v in (("steer_deg", steer_deg), ("radius", radius), ("ay", ay), ("speed", speed))
                   if v is not None)
@@ -303,7 +304,7 @@ def map(vehicle=None, *, steer_deg=None, speed=None, radius=None, ay=None, no_cu
     out = _cornering.map(_vehicle(vehicle), _model(tyre, differential, no_mz2_load_coupling, stability,
                                                    kinematics, max_slip, max_angle_deg, pitch_transfer),
                          _MAP_PLANES[given], _values(given[0], values[given[0]]),
-                         _values(given[1], values[given[1]]), bool(no_curves), int(jobs))
+                         _values(given[1], values[given[1]]), _number("ax", ax), bool(no_curves), int(jobs))
     result = _result("map", out)
     result.plane = out["plane"]
     result.notes = {"fold": out["fold_note"], "stability": out["stability_note"], "edge": out["edge_note"]}

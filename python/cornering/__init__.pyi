@@ -87,7 +87,8 @@ def metrics(vehicle: Union[Vehicle, str, None] = ..., *, speed: Optional[Numbers
             stability: str = ..., kinematics: Optional[str] = ..., max_slip: Optional[float] = ...,
             max_angle_deg: Optional[float] = ..., pitch_transfer: str = ...) -> Result: ...
 def map(vehicle: Union[Vehicle, str, None] = ..., *, steer_deg: Optional[Numbers] = ..., speed: Optional[Numbers] = ...,
-        radius: Optional[Numbers] = ..., ay: Optional[Numbers] = ..., no_curves: bool = ..., jobs: int = ...,
+        radius: Optional[Numbers] = ..., ay: Optional[Numbers] = ..., ax: Optional[float] = ...,
+        no_curves: bool = ..., jobs: int = ...,
         tyre: str = ..., differential: Optional[str] = ..., no_mz2_load_coupling: bool = ...,
         stability: str = ..., kinematics: Optional[str] = ..., max_slip: Optional[float] = ...,
         max_angle_deg: Optional[float] = ..., pitch_transfer: str = ...) -> Result: ...

@@ -310,14 +310,23 @@ py::dict metrics(const PyVehicle& v, const ModelChoices& choices, const std::str
 // ---- map -------------------------------------------------------------------
 
 py::dict map(const PyVehicle& v, const ModelChoices& choices, const std::string& plane,
-             const std::vector<double>& first, const std::vector<double>& second, bool no_curves, int jobs) {
+             const std::vector<double>& first, const std::vector<double>& second, std::optional<double> ax,
+             bool no_curves, int jobs) {
   MapGrid grid;
   grid.plane = choice<MapPlane>("plane", plane);
+  if (ax) {  // as apps/map.cpp's --ax
+    if (!std::isfinite(*ax) || std::abs(*ax) > 100.0) {
+      throw OptionsError("ax=" + format_double(*ax) + ": expected an acceleration in [-100, 100] m/s^2");
+    }
+    if (grid.plane == MapPlane::ay_radius) {
+      throw OptionsError("ax needs speed lines (speed): at a held radius the speed would change");
+    }
+  }
   // As apps/map.cpp's grid_values: each value times its option's scale.
   const double first_scale = grid.plane == MapPlane::steer_speed ? radians_from_degrees(1.0) : 1.0;
   for (double x : first) grid.first.push_back(x * first_scale);
   grid.second = second;
-  const ModelOptions options = model_options(choices);
+  const ModelOptions options = model_options(choices, needs_longitudinal(ax));
   if (const std::string why = grid.invalid_reason(options.range); !why.empty()) throw OptionsError("map: " + why);
   if (grid.nodes() > 10'000'000) throw OptionsError("map: the grid has more than 10 million nodes");
   const Model model(v.vehicle, options);
@@ -331,6 +340,7 @@ py::dict map(const PyVehicle& v, const ModelChoices& choices, const std::string&
     mo.continuation.cancel = &cancel;
     mo.cancel = &cancel;
     mo.fold_curve = mo.stability_curve = mo.edge_curve = !no_curves;
+    mo.ax = ax.value_or(0.0);
     MapWork w;
     w.lines.resize(grid.second.size());
     std::vector<std::unique_ptr<MapBuilder>> builders(static_cast<std::size_t>(jobs > 0 ? jobs : default_jobs()));
@@ -570,7 +580,7 @@ void bind_calls(py::module_& m) {
   m.def("metrics", &metrics, py::arg("vehicle"), py::arg("model"), py::arg("kind"), py::arg("held"), py::arg("ax"),
         py::arg("ay_max"), py::arg("at_ay"), py::arg("vary"), py::arg("jobs"));
   m.def("map", &map, py::arg("vehicle"), py::arg("model"), py::arg("plane"), py::arg("first"), py::arg("second"),
-        py::arg("no_curves"), py::arg("jobs"));
+        py::arg("ax"), py::arg("no_curves"), py::arg("jobs"));
   m.def("simulate", &simulate_run, py::arg("vehicle"), py::arg("model"), py::arg("kind"), py::arg("held"),
         py::arg("ramp_ay"), py::arg("step_steer_deg"), py::arg("step_time"), py::arg("step_from_ay"),
         py::arg("ay_start"), py::arg("ay_end"), py::arg("max_time"), py::arg("output_interval"));

@@ -44,7 +44,8 @@ class BoundaryObservers {
   };
 
   static constexpr const char* kRegimeStop =
-      "the clutch of the differential changes state (the curve is not followed across)";
+      "the differential's clutch (or, under traction and braking, the drive/brake regime) changes state (the "
+      "curve is not followed across)";
 
   /// Cuts at `sorted_cuts` (ascending), ends outside [lo, hi]; the points into `points`.
   BoundaryObservers(Core& core, Eq& eq, const LineLevel<Diff>& level, const std::vector<double>& sorted_cuts,

@@ -102,6 +102,7 @@ std::string MapOptions::invalid_reason() const {
   if (!(curve_max_step > 0.0 && curve_max_step <= 0.5)) return "curve_max_step must be in (0, 0.5]";
   if (curve_max_points < 2 || curve_max_points > 1'000'000) return "curve_max_points must be in [2, 1e6]";
   if (seed_lines < 1 || seed_lines > 1000) return "seed_lines must be in [1, 1000]";
+  if (!std::isfinite(ax) || std::abs(ax) > 100.0) return "ax must be in [-100, 100] m/s^2";
   return continuation.invalid_reason();
 }
 
@@ -144,7 +145,7 @@ std::vector<std::size_t> seed_lines(std::size_t lines, std::size_t count) {
 Curve seed_curve(const Model& model, const MapOptions& o, const MapGrid& grid, std::size_t j, bool right) {
   const bool radius_lines = grid.plane == MapPlane::ay_radius;
   const double held = grid.second[j];
-  const Manoeuvre man = radius_lines ? Manoeuvre::constant_radius(held) : Manoeuvre::constant_speed(held);
+  const Manoeuvre man = radius_lines ? Manoeuvre::constant_radius(held) : Manoeuvre::constant_speed(held, o.ax);
   ContinuationOptions c = o.continuation;
   c.ay_start = 0.0;
   c.ay_end.reset();
@@ -196,17 +197,19 @@ struct MapBuilder::Impl {
   Impl(Model m, const MapOptions& o) : model(std::move(m)), options(o), tracer(model, o.continuation) {
     const std::string why = options.invalid_reason();
     if (!why.empty()) throw OptionsError("MapOptions: " + why);
-    if (model.longitudinal()) {
-      throw OptionsError("a map of the quasi-steady model (ModelOptions::longitudinal: --ax, --pitch-transfer full) "
-                         "is not available: map at ax = 0 with the paper's pitch balance");
+    if (options.ax != 0.0 && !model.longitudinal()) {
+      throw OptionsError("MapOptions: ax != 0 needs the quasi-steady model (ModelOptions::longitudinal)");
     }
-    equations = detail::make_per_policy<detail::MapEquations>(model.differential(), model, options);
+    if (options.ax < 0.0 && !model.vehicle().has_brakes) {
+      throw OptionsError("MapOptions: braking (ax < 0) needs the brake balance: [brakes] front_share");
+    }
+    equations = detail::make_model_policy<detail::MapEquations>(model, model, options);
   }
 
   Model model;
   MapOptions options;
   CurveTracer tracer;
-  detail::PerPolicy<detail::MapEquations> equations;
+  detail::PerModelPolicy<detail::MapEquations> equations;
 };
 
 MapBuilder::MapBuilder(Model model, const MapOptions& options)
@@ -228,10 +231,14 @@ SurfaceSlopes MapBuilder::slopes(const SteadyState& state) {
 }
 
 void MapBuilder::line(const MapGrid& grid, std::size_t j, std::vector<MapPoint>& nodes) {
+  if (impl_->options.ax != 0.0 && grid.plane == MapPlane::ay_radius) {
+    throw OptionsError("MapOptions: ax != 0 needs speed lines: at a held radius the speed would change");
+  }
   nodes.assign(grid.first.size(), MapPoint{});
   const double held = grid.second.at(j);
   const bool radius_lines = grid.plane == MapPlane::ay_radius;
-  const Manoeuvre man = radius_lines ? Manoeuvre::constant_radius(held) : Manoeuvre::constant_speed(held);
+  const Manoeuvre man =
+      radius_lines ? Manoeuvre::constant_radius(held) : Manoeuvre::constant_speed(held, impl_->options.ax);
   std::vector<double> values(grid.first.size());
   for (std::size_t i = 0; i < values.size(); ++i) {
     const double x = grid.first[i];
@@ -277,7 +284,10 @@ MapBoundaries MapBuilder::boundaries(const MapGrid& grid) {
           run(detail::BoundaryTest::edge, seeds.edge, out.edge, out.edge_note,
               "none: the steer angle rises up to the limit on every seed line");
         }
-        if (o.stability_curve && impl_->model.stability() == StabilityCriterion::motion) {
+        // (A quasi-steady state is not an equilibrium: no stability, so no stability curve.)
+        if (o.stability_curve && impl_->model.longitudinal()) {
+          out.stability_note = "none: a quasi-steady state (ax != 0) is not an equilibrium, its stability is not judged";
+        } else if (o.stability_curve && impl_->model.stability() == StabilityCriterion::motion) {
           run(detail::BoundaryTest::stability, seeds.stability, out.stability, out.stability_note,
               "none: stability does not change before the limit on the seed lines");
         }

@@ -51,8 +51,8 @@ class MapEquations {
   MapEquations(const Model& model, const MapOptions& options)
       : model_(model),
         options_(options),
-        input_(model_),
-        engine_(model_, Manoeuvre::constant_speed(20.0), options.continuation.solver),
+        input_(model_, Diff::start_regime(model_), options.ax),
+        engine_(model_, Manoeuvre::constant_speed(20.0, options.ax), options.continuation.solver),
         g_(model_.vehicle().gravity),
         l_(model_.derived().l) {}
 
@@ -82,6 +82,9 @@ class MapEquations {
     double best_norm = INFINITY;
     for (int r = 0; r < Diff::regimes(model_); ++r) {
       if (Diff::clutch(model_, r) != s.clutch) continue;
+      if constexpr (is_quasi_v<Diff>) {  // and the state's drive or brake regime
+        if (Diff::braking(model_, r) != (s.regime == LongitudinalRegime::brake)) continue;
+      }
       input_.set_regime(r);
       Res F;
       Jac J;
@@ -100,7 +103,7 @@ class MapEquations {
   std::optional<SteadyState> state_at(const WVec& w) {
     const double u = Input::speed_scale * w[kSpeed];
     if (!(u > 0.0)) return std::nullopt;
-    engine_.set_manoeuvre(Manoeuvre::constant_speed(u));
+    engine_.set_manoeuvre(Manoeuvre::constant_speed(u, options_.ax));
     engine_.set_regime(input_.regime());
     if (!engine_.evaluate(w.template head<N + 1>()).ok()) return std::nullopt;
     return state_at_cache(engine_);

@@ -151,7 +151,7 @@ void draw_cells(std::ostringstream& gp, std::ostringstream& plots, const SteadyS
     if (i >= gx.size() || j >= gy.size()) continue;
     const double x = gx[i] * x_scale, y = gy[j], dx = half(gx, i) * std::abs(x_scale), dy = half(gy, j);
     std::ostringstream& to = p.status != MapStatus::solved ? none : unstable;
-    if (p.status == MapStatus::solved && p.state.stable) continue;
+    if (p.status == MapStatus::solved && (p.state.stable || !p.state.stability_judged)) continue;  // (quasi-steady: not judged)
     to << x << ' ' << y << ' ' << dx << ' ' << dy << '\n';
   }
   if (!none.str().empty()) {

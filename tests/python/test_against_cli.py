@@ -89,6 +89,15 @@ def test_map_steer_speed(car):
     assert unsolved.any() and np.ma.getmaskarray(r["delta"])[unsolved].all()
 
 
+def test_map_under_braking(car):
+    steer = [0.5, 2, 4]
+    speed = [12, 24]
+    r = cornering.map(car, steer_deg=steer, speed=speed, ax=-2)
+    assert set(r["ax"][r["kind"] == "node"]) == {-2.0}
+    assert "stability" not in set(r["kind"])  # quasi-steady states: no stability curve
+    assert_same_as_csv(r, run_cli("map", "--steer-deg", numbers(steer), "--speed", numbers(speed), "--ax", "-2"))
+
+
 def test_map_handling_surface_no_curves(car):
     ay = [1, 3, 5, 7, 9.5]
     speed = [15, 25]

@@ -115,6 +115,11 @@ struct MapOptions {
   /// How many handling curves are traced to seed the boundary curves (spread
   /// over the grid lines, the first and last among them).
   int seed_lines = 9;
+  /// The longitudinal acceleration held on every speed line [m/s^2]
+  /// (docs/model.md section 15; needs ModelOptions::longitudinal when not 0,
+  /// and the grid's lines speed lines); the stability curve is not traced for
+  /// quasi-steady states.
+  double ax = 0.0;
   const std::atomic<bool>* cancel = nullptr;
 
   std::string invalid_reason() const;

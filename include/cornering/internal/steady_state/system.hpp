@@ -169,8 +169,10 @@ class InputSystem {
   template <class T>
   using Residual = typename Base::template Residual<T>;
 
-  InputSystem(const Model& model, int regime = 0) : base_(model, Manoeuvre::constant_speed(1.0), regime) {}
-  InputSystem(const Model&& model, int regime = 0) = delete;
+  /// `ax`: the longitudinal acceleration held everywhere (the quasi-steady policies only).
+  InputSystem(const Model& model, int regime = 0, double ax = 0.0)
+      : base_(model, Manoeuvre::constant_speed(1.0, ax), regime) {}
+  InputSystem(const Model&& model, int regime = 0, double ax = 0.0) = delete;
 
   const Model& model() const { return base_.model(); }
   int regime() const { return base_.regime(); }
