@@ -51,6 +51,10 @@ add_library(cornering
   ymd/ymd_limited_slip.cpp
   ymd/ymd_locked.cpp
   ymd/ymd_open.cpp
+  ymd/ymd_quasi_custom.cpp
+  ymd/ymd_quasi_limited_slip.cpp
+  ymd/ymd_quasi_locked.cpp
+  ymd/ymd_quasi_open.cpp
   ${reference_cpp})
 add_library(cornering::cornering ALIAS cornering)
 target_include_directories(cornering

@@ -365,3 +365,26 @@ TEST_CASE("cornering ymd: CSV rows, --jobs 1 and 2 agree, shards merge to the wh
   const test::CliResult shard_json = run({"--shard", "0/2", "--format", "json"});
   CHECK(shard_json.exit_code == 2);
 }
+
+TEST_CASE("ymd with the full pitch balance: trim points are the quasi-steady states at ax = 0", "[ymd][gg]") {
+  // The full pitch balance moves load with -m v r and the drag even at ax = 0:
+  // the diagram then solves the quasi-steady model's balance (front wheels
+  // rolling, the drive regime), and its trim points are that model's steady states.
+  ModelOptions o;
+  o.pitch_transfer = PitchTransfer::full;
+  const Model model(reference_vehicle(), o);
+  const YawMomentDiagram d = make_ymd(model, grid(20.0, range(-6, 6, 7), {1.0, 3.0}));
+  REQUIRE(d.trim.size() >= 2);
+  CurveTracer tracer(model);
+  for (const YmdPoint& t : d.trim) {
+    if (std::abs(t.beta) > 0.05) continue;  // the principal trim of each line
+    const std::vector<SolveResult> r =
+        tracer.solve_on_branch(Manoeuvre::constant_speed(20.0), BranchParameter::steer, {t.delta});
+    REQUIRE(r.front().summary.converged());
+    CHECK(std::abs(r.front().state.ay - t.state.ay) <= 1e-9);
+    CHECK(std::abs(r.front().state.beta - t.beta) <= 1e-9);
+  }
+  // And they differ from the paper's pitch balance (the transfer is not zero at ax = 0).
+  const YawMomentDiagram paper = make_ymd(Model(reference_vehicle()), grid(20.0, range(-6, 6, 7), {1.0, 3.0}));
+  CHECK(std::abs(paper.nodes[10].N - d.nodes[10].N) > 1.0);
+}

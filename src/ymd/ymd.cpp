@@ -73,15 +73,14 @@ struct YmdBuilder::Impl {
   Impl(Model m, const YmdOptions& o) : model(std::move(m)), options(o) {
     const std::string why = options.invalid_reason();
     if (!why.empty()) throw OptionsError("YmdOptions: " + why);
-    if (model.longitudinal()) {
-      throw OptionsError("the yaw moment diagram is drawn at ax = 0 with the paper's pitch balance: use a model "
-                         "without ModelOptions::longitudinal (no --ax, --pitch-transfer paper)");
-    }
-    lines = detail::make_per_policy<detail::YmdLines>(model.differential(), model, options);
+    // The diagram holds ax = 0; the quasi-steady model (for the full pitch
+    // balance) adds the front wheels' slips and the torque demand to the
+    // balanced unknowns, and its drive and brake regimes.
+    lines = detail::make_model_policy<detail::YmdLines>(model, model, options);
   }
   Model model;
   YmdOptions options;
-  detail::PerPolicy<detail::YmdLines> lines;
+  detail::PerModelPolicy<detail::YmdLines> lines;
 };
 
 YmdBuilder::YmdBuilder(Model model, const YmdOptions& options)

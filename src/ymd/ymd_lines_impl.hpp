@@ -349,7 +349,8 @@ inline Targets targets_from(const std::vector<double>& values, double start, dou
 template <class Diff>
 std::string YmdLines<Diff>::outside(const Vec& y) const {
   const Kinematics<double> k = input_.unpack(full(y));
-  const double xi = std::max(std::abs(k.xi21), std::abs(k.xi22));
+  // (The front slips of the quasi-steady model, 0 otherwise, are bound like the rear spins.)
+  const double xi = std::max({std::abs(k.xi21), std::abs(k.xi22), std::abs(k.kappa11), std::abs(k.kappa12)});
   const ModelRange& range = model_.range();
   if (xi > range.max_abs_xi) {
     return "|xi| = " + format_number(xi) + " is beyond the model's range (" + format_number(range.max_abs_xi) + ")";

@@ -87,8 +87,6 @@ def test_to_toml_reads_back_to_the_same_car(tmp_path):
     (lambda car: cornering.metrics(car, speed=[20], ax=200), r"ax=200: expected an acceleration in \[-100, 100\]"),
     (lambda car: cornering.solve(car, speed=20, ax="fast", ay=[2]), "ax: expected a number"),
     (lambda car: cornering.sweep(car, speed=[20], pitch_transfer="half"), "pitch_transfer=half: expected one of"),
-    (lambda car: cornering.ymd(car, speed=20, beta_deg=[0], steer_deg=[1], pitch_transfer="full"),
-     "the yaw moment diagram is drawn at ax = 0"),
     (lambda car: cornering.map(car, ay=[1, 2], radius=[50, 100], ax=1), "ax needs speed lines"),
     (lambda car: cornering.map(car, steer_deg=[1, 2], speed=[10, 20], ax=200), r"ax=200: expected an acceleration"),
     (lambda car: cornering.simulate(car, radius=35, ramp_ay=1, pitch_transfer="full"),
