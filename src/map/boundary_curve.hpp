@@ -43,9 +43,11 @@ class BoundaryObservers {
     double ay_sign;      ///< the side of the map (+1 left turns, -1 right)
   };
 
+  /// Why a curve ends at a regime switch: the clutch's, or under traction and braking also the brakes'.
   static constexpr const char* kRegimeStop =
-      "the differential's clutch (or, under traction and braking, the drive/brake regime) changes state (the "
-      "curve is not followed across)";
+      is_quasi_v<Diff> ? "the differential's clutch or the drive/brake regime changes state (the curve is not "
+                         "followed across)"
+                       : "the clutch of the differential changes state (the curve is not followed across)";
 
   /// Cuts at `sorted_cuts` (ascending), ends outside [lo, hi]; the points into `points`.
   BoundaryObservers(Core& core, Eq& eq, const LineLevel<Diff>& level, const std::vector<double>& sorted_cuts,
