@@ -94,7 +94,7 @@ inline void set_front_forces(const Model& model, const Kinematics<double>& k, co
 /// (0 under braking) and the brake torque Tb. A quasi-steady state is not an
 /// equilibrium: its stability is not judged.
 template <class Diff>
-void set_longitudinal(const Model& model, int regime, const Kinematics<double>& k, const Forces<double>& f,
+void set_longitudinal(const Model& model, int regime, const Kinematics<double>& k, const Forces<double>& /*f*/,
                       SteadyState& s) {
   const Vehicle& v = model.vehicle();
   const double R2 = v.rear_axle.rolling_radius;

@@ -143,7 +143,7 @@ class YmdLines {
     if constexpr (Diff::switches) {
       if (Diff::regimes(model_) == 1) return 1.0;
       const WVec w = full(y);
-      Forces<double> f;
+      Forces<double> f{};
       typename Input::template Residual<double> F;
       if (!input_(w, F, &f).ok()) return 1.0;
       return Diff::switch_function(model_, input_.regime(), input_.unpack(w), f);
@@ -156,7 +156,7 @@ class YmdLines {
   int regime_after(const Vec& y) const {
     if constexpr (Diff::switches) {
       const WVec w = full(y);
-      Forces<double> f;
+      Forces<double> f{};
       typename Input::template Residual<double> F;
       input_(w, F, &f);
       return Diff::regime_after(model_, input_.regime(), input_.unpack(w), f);
