@@ -75,6 +75,10 @@ int run_map(MapArgs& args) {
   }
   check_outputs(args.model, args.output, args.plot);
   const Vehicle vehicle = load_vehicle(args.model);
+  if (args.ax && *args.ax < 0.0 && !vehicle.has_brakes) {
+    throw Failure(kUsageError, "--ax " + format_double(*args.ax) + ": braking needs the brake balance: add [brakes] "
+                               "front_share to the vehicle file (or --set brakes.front_share=...)");
+  }
   const Model model(vehicle, options);
   const bool json_format = args.format == "json";
   // --shard K/N: a slice of the grid lines; the boundary curves go with the last slice.

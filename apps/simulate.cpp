@@ -236,6 +236,10 @@ SimulationOptions simulation_options(const SimulateArgs& args, const Manoeuvre& 
 }
 
 int run_simulate(const SimulateArgs& args) {
+  if (args.model.pitch_transfer == "full") {
+    throw Failure(kUsageError, "--pitch-transfer full: simulate runs the equations of motion of the paper's model, "
+                               "whose loads have the paper's pitch balance (drop the option)");
+  }
   const std::vector<Manoeuvre> mans = manoeuvres(args.manoeuvre, model_options(args.model).range);
   const Manoeuvre man = mans.front();
   const SimulationOptions o = simulation_options(args, man);
