@@ -282,6 +282,14 @@ TEST_CASE("cornering gg and --ax: CSV rows, metrics, the brake key, pictures", "
       test::run_cli({"solve", "--speed", "20", "--ay", "3", "--ax", "-2", "--vehicle", unbraked});
   CHECK(nobrakes.exit_code != 0);
   CHECK_THAT(nobrakes.err, Catch::Contains("[brakes] front_share"));
+  const test::CliResult map_nobrakes = test::run_cli(
+      {"map", "--steer-deg", "1,2", "--speed", "10,20", "--ax", "-2", "--vehicle", unbraked, "-o", dir.file("m.csv")});
+  CHECK(map_nobrakes.exit_code == 2);
+  CHECK_THAT(map_nobrakes.err, Catch::Contains("[brakes] front_share"));
+  const test::CliResult sim = test::run_cli(
+      {"simulate", "--radius", "35", "--ramp-ay", "1", "--pitch-transfer", "full", "-o", dir.file("sim.csv")});
+  CHECK(sim.exit_code == 2);
+  CHECK_THAT(sim.err, Catch::Contains("--pitch-transfer full"));
   // The vehicle file's keys, through vehicle show.
   const test::CliResult show = test::run_cli({"vehicle", "show", "--set", "brakes.front_share=0.6", "--set",
                                               "body.drag_height=0.4"});
