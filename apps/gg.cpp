@@ -6,6 +6,7 @@
 #include "cornering/io/json.hpp"
 #include "cornering/plot/plot.hpp"
 
+#include <cmath>
 #include <iostream>
 #include <memory>
 #include <mutex>
@@ -124,8 +125,9 @@ int run_gg(GgArgs& args) {
     for (const GgMetrics& g : metrics) {
       std::cerr << message_line("  u = " + format_short(g.speed, 6) + " m/s: traction " +
                                 format_short(g.ax_traction, 6) + " m/s^2, braking " + format_short(g.ax_braking, 6) +
-                                " m/s^2, largest ay " + format_short(g.ay_max, 6) + " m/s^2, area " +
-                                format_short(g.area, 6) + " m^2/s^4")
+                                " m/s^2, largest ay " + format_short(g.ay_max, 6) + " m/s^2, " +
+                                (std::isfinite(g.area) ? "area " + format_short(g.area, 6) + " m^2/s^4"
+                                                       : std::string("no area (a ray ended before a limit)")))
                 << "\n";
     }
   }
